@@ -1,0 +1,8 @@
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+file(GLOB NMC_CLI_SOURCES CONFIGURE_DEPENDS *.cpp)
+add_executable(nmc_cli ${NMC_CLI_SOURCES})
+set_target_properties(nmc_cli PROPERTIES OUTPUT_NAME nmc)
+target_link_libraries(nmc_cli PRIVATE nmc::nmc CLI11::CLI11 nlohmann_json::nlohmann_json)
+nmc_set_warnings(nmc_cli)
+install(TARGETS nmc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,39 @@
+#include "cli_common.h"
+
+#include <cmath>
+#include <iostream>
+
+namespace nmc::cli {
+
+int exit_code_for(const Status& status) {
+  switch (status.code()) {
+    case StatusCode::Ok: return kExitOk;
+    case StatusCode::InvalidArgument: return kExitUsage;
+    case StatusCode::ParseError:
+    case StatusCode::CorruptStream:
+    case StatusCode::IoError: return kExitBadInput;
+    case StatusCode::UnsupportedFormat:
+    case StatusCode::UnsupportedVersion: return kExitUnsupported;
+    case StatusCode::InvalidMesh: return kExitUnsuitable;
+    case StatusCode::ResourceLimit: return kExitBadInput;
+    case StatusCode::Internal: return kExitInternal;
+  }
+  return kExitInternal;
+}
+
+int report_error(const Status& status) {
+  std::cerr << "nmc: error: " << status.message() << '\n';
+  return exit_code_for(status);
+}
+
+void Progress::stage(const std::string& message) const {
+  if (!quiet) std::cerr << "nmc: " << message << std::endl;
+}
+
+void print_json(const nlohmann::json& document) { std::cout << document.dump(2) << '\n'; }
+
+nlohmann::json json_number(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+}  // namespace nmc::cli

@@ -1,0 +1,42 @@
+// Shared CLI plumbing: exit codes, error reporting, progress, JSON output.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "nmc/status.h"
+
+namespace nmc::cli {
+
+// Exit codes, documented in README.md and `nmc --help`.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitUsage = 1,        // bad command line
+  kExitBadInput = 2,     // cannot read or parse an input
+  kExitUnsupported = 3,  // unsupported format, version or feature
+  kExitCannotWrite = 4,  // cannot write an output
+  kExitUnsuitable = 5,   // input mesh unsuitable for the operation
+  kExitInternal = 70,    // a bug
+};
+
+// The exit code for a failed Status.
+int exit_code_for(const Status& status);
+
+// Prints "nmc: error: <message>" on stderr and returns exit_code_for(status).
+int report_error(const Status& status);
+
+// Progress and stage messages on stderr, silenced by --quiet.
+struct Progress {
+  bool quiet = false;
+  void stage(const std::string& message) const;
+};
+
+// Prints a JSON document on stdout (indented, newline-terminated). Non-finite
+// numbers are not valid JSON: callers store them as null or strings.
+void print_json(const nlohmann::json& document);
+
+// A double as JSON: null when not finite.
+nlohmann::json json_number(double value);
+
+}  // namespace nmc::cli

@@ -1,0 +1,11 @@
+# Benchmarks: bench/<name>_bench.cpp -> bin/<name>_bench (Google Benchmark).
+find_package(benchmark REQUIRED)
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+get_filename_component(NMC_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+foreach(source ${bench_sources})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE nmc::nmc benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE NMC_SHARED_DIR="${NMC_SHARED_DIR}")
+  nmc_set_warnings(${name})
+endforeach()

@@ -1,0 +1,31 @@
+# One library per pipeline stage; dependencies point downstream only:
+#   core <- io, mesh <- metric. The umbrella target nmc::nmc links them all.
+function(nmc_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  add_library(nmc::${name} ALIAS ${name})
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  nmc_set_warnings(${name})
+  install(TARGETS ${name} EXPORT nmcTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
+
+file(GLOB NMC_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+file(GLOB NMC_IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)
+file(GLOB NMC_MESH_SOURCES CONFIGURE_DEPENDS mesh/*.cpp)
+file(GLOB NMC_METRIC_SOURCES CONFIGURE_DEPENDS metric/*.cpp)
+
+nmc_add_library(nmc_core SOURCES ${NMC_CORE_SOURCES})
+nmc_add_library(nmc_mesh SOURCES ${NMC_MESH_SOURCES} DEPS nmc_core)
+nmc_add_library(nmc_io SOURCES ${NMC_IO_SOURCES} DEPS nmc_core)
+nmc_add_library(nmc_metric SOURCES ${NMC_METRIC_SOURCES} DEPS nmc_mesh Threads::Threads
+  PRIVATE_DEPS embree)
+
+add_library(nmc INTERFACE)
+add_library(nmc::nmc ALIAS nmc)
+target_link_libraries(nmc INTERFACE nmc_core nmc_io nmc_mesh nmc_metric)
+install(TARGETS nmc EXPORT nmcTargets)

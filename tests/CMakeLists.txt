@@ -1,0 +1,40 @@
+# One GoogleTest executable per module: tests/<module>/*_test.cpp.
+# Tests that read ../shared/data/meshes skip with a message when it is absent.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+get_filename_component(NMC_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+
+add_library(nmc_test_support STATIC support/test_support.cpp)
+target_include_directories(nmc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nmc_test_support PUBLIC nmc::nmc GTest::gtest)
+target_compile_definitions(nmc_test_support PUBLIC
+  NMC_SHARED_DIR="${NMC_SHARED_DIR}"
+  NMC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  NMC_CLI_PATH="$<TARGET_FILE:nmc_cli>")
+nmc_set_warnings(nmc_test_support)
+
+foreach(module core io mesh metric cli)
+  file(GLOB sources CONFIGURE_DEPENDS ${module}/*_test.cpp)
+  if(sources)
+    add_executable(${module}_test ${sources})
+    target_link_libraries(${module}_test PRIVATE nmc_test_support GTest::gtest_main)
+    nmc_set_warnings(${module}_test)
+    if(module STREQUAL "cli")
+      add_dependencies(${module}_test nmc_cli)
+    endif()
+    # Tests whose name contains "Slow" get the label "slow"; all run in make test.
+    gtest_discover_tests(${module}_test DISCOVERY_TIMEOUT 60
+      PROPERTIES LABELS ${module} TIMEOUT 600)
+  endif()
+endforeach()
+
+# A tiny consumer project built against the installed package (find_package(nmc)).
+add_test(NAME package_consumer
+  COMMAND ${CMAKE_COMMAND} -DNMC_BUILD_DIR=${PROJECT_BINARY_DIR}
+          -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_consumer
+          -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+          -DNMC_SANITIZE=${NMC_SANITIZE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer_test.cmake)
+set_tests_properties(package_consumer PROPERTIES LABELS "package;slow" TIMEOUT 600)

@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.20)
+project(nmc_consumer LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+find_package(nmc 0.1 REQUIRED)
+add_executable(consumer consumer.cpp)
+target_link_libraries(consumer PRIVATE nmc::nmc)
