@@ -28,6 +28,7 @@ endif()
 
 find_package(Threads REQUIRED)
 find_package(embree 3 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(src)
 add_subdirectory(apps/cli)

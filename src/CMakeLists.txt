@@ -1,5 +1,5 @@
 # One library per pipeline stage; dependencies point downstream only:
-#   core <- io, mesh <- metric. The umbrella target nmc::nmc links them all.
+#   core <- io, mesh <- metric, mesh <- wavelet. The umbrella target nmc::nmc links them all.
 function(nmc_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
@@ -18,14 +18,16 @@ file(GLOB NMC_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 file(GLOB NMC_IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)
 file(GLOB NMC_MESH_SOURCES CONFIGURE_DEPENDS mesh/*.cpp)
 file(GLOB NMC_METRIC_SOURCES CONFIGURE_DEPENDS metric/*.cpp)
+file(GLOB NMC_WAVELET_SOURCES CONFIGURE_DEPENDS wavelet/*.cpp)
 
 nmc_add_library(nmc_core SOURCES ${NMC_CORE_SOURCES})
 nmc_add_library(nmc_mesh SOURCES ${NMC_MESH_SOURCES} DEPS nmc_core)
 nmc_add_library(nmc_io SOURCES ${NMC_IO_SOURCES} DEPS nmc_core)
 nmc_add_library(nmc_metric SOURCES ${NMC_METRIC_SOURCES} DEPS nmc_mesh Threads::Threads
   PRIVATE_DEPS embree)
+nmc_add_library(nmc_wavelet SOURCES ${NMC_WAVELET_SOURCES} DEPS nmc_mesh PRIVATE_DEPS Eigen3::Eigen)
 
 add_library(nmc INTERFACE)
 add_library(nmc::nmc ALIAS nmc)
-target_link_libraries(nmc INTERFACE nmc_core nmc_io nmc_mesh nmc_metric)
+target_link_libraries(nmc INTERFACE nmc_core nmc_io nmc_mesh nmc_metric nmc_wavelet)
 install(TARGETS nmc EXPORT nmcTargets)

@@ -1,0 +1,60 @@
+// Wavelet transforms on a SemiRegularMesh: unlifted Butterfly and Loop.
+//
+// This work is based on: Zorin, Schröder, Sweldens (1996) — modified
+// Butterfly; Khodakovsky, Schröder, Sweldens, "Progressive Geometry
+// Compression" (2000) — the Loop wavelet (inverse = Loop subdivision plus
+// details on odd vertices; forward = a sparse solve per level) and local
+// frames.
+//
+// Conventions. The mesh must be canonical (SemiRegularMesh::canonicalize()):
+// the vertices born at level <= j are ids [0, V_j). `positions` holds one
+// point per vertex: the geometry of the adaptive mesh, each vertex at the
+// finest level where it appears. Coefficients:
+// - scale[v], v < V_0: level-0 positions (Butterfly: the base vertices; Loop:
+//   the coarsest Loop control points);
+// - details[v − V_0] for every odd vertex v, as (n, t1, t2) components in the
+//   local frame of its parent edge computed from the coarser level.
+// The level-by-level inverse lets a decoder reconstruct level j+1 from its
+// own decoded level j.
+//
+// Loop in adaptive meshes: a vertex that is not a corner of any split face of
+// level j keeps its position from level j to j+1 (its row is the identity);
+// the others follow Loop's even rule, whose full ring the restriction
+// guarantees.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "mesh/semi_regular_mesh.h"
+#include "nmc/status.h"
+
+namespace nmc {
+
+enum class WaveletTransform { Butterfly, Loop };
+
+struct WaveletCoefficients {
+  std::vector<Vec3d> scale;    // V_0 points
+  std::vector<Vec3d> details;  // one per odd vertex, frame components (n, t1, t2)
+};
+
+// Forward transform. Loop may fail with Internal if a level's solve does not
+// converge (not observed on valid hierarchies).
+Result<WaveletCoefficients> forward_transform(const SemiRegularMesh& mesh, std::span<const Vec3d> positions,
+                                              WaveletTransform transform);
+
+// Inverse transform: the positions of every vertex.
+std::vector<Vec3d> inverse_transform(const SemiRegularMesh& mesh, const WaveletCoefficients& coefficients,
+                                     WaveletTransform transform);
+
+// One inverse step: `level_positions` holds the level-j positions of ids
+// [0, V_j) on entry and the level-(j+1) positions of ids [0, V_{j+1}) on
+// exit. `details` is indexed as WaveletCoefficients::details.
+void inverse_level(const SemiRegularMesh& mesh, int level, WaveletTransform transform,
+                   std::vector<Vec3d>& level_positions, std::span<const Vec3d> details);
+
+// The odd vertices born at level j+1 are ids [V_j, V_{j+1}); this is V_j for
+// j = 0..depth (computed once from the birth levels of a canonical mesh).
+std::vector<std::size_t> level_vertex_offsets(const SemiRegularMesh& mesh);
+
+}  // namespace nmc

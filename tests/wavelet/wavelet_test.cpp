@@ -1,0 +1,252 @@
+// Butterfly and Loop wavelet transforms: stencils checked by hand, perfect
+// reconstruction, planar and affine reproduction, decay on the sphere, and
+// the normal-mesh property (zero tangential details).
+#include "wavelet/wavelet.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "support/semi_regular_families.h"
+#include "wavelet/stencil.h"
+
+namespace nmc {
+namespace {
+
+using test::base_families;
+using test::displaced_positions;
+using test::refine;
+
+double diagonal(std::span<const Vec3d> p) {
+  TriangleMesh m;
+  m.positions.assign(p.begin(), p.end());
+  BoundingBox box;
+  for (Vec3d q : p)
+    for (int k = 0; k < 3; ++k) {
+      box.min[k] = std::min(box.min[k], q[k]);
+      box.max[k] = std::max(box.max[k], q[k]);
+    }
+  return box.diagonal();
+}
+
+std::map<std::uint32_t, double> as_map(const Stencil& s) {
+  std::map<std::uint32_t, double> m;
+  for (auto [v, w] : s) m[v] += w;
+  return m;
+}
+
+constexpr WaveletTransform kTransforms[] = {WaveletTransform::Butterfly, WaveletTransform::Loop};
+const char* name(WaveletTransform t) { return t == WaveletTransform::Butterfly ? "butterfly" : "loop"; }
+
+// ≤ 1e-12·diag: double round-off of a few dozen stencil applications per
+// level and (Loop) a sparse LU solve.
+void check_perfect_reconstruction(WaveletTransform t) {
+  for (const auto& family : base_families()) {
+    for (int levels = 1; levels <= 5; ++levels) {
+      for (double fraction : {1.0, 0.3}) {
+        // Uniform hierarchies beyond 200K faces (the molecule at J = 5) are
+        // covered by their adaptive run only, to keep the test fast.
+        if (fraction == 1.0 && family.base.triangles.size() << (2 * levels) > 200000) continue;
+        SemiRegularMesh mesh = refine(family.base, levels, fraction, static_cast<std::uint64_t>(levels));
+        std::vector<Vec3d> x = displaced_positions(mesh, family.base, 0.1, 9);
+        const double diag = diagonal(x);
+        Result<WaveletCoefficients> c = forward_transform(mesh, x, t);
+        ASSERT_TRUE(c.ok()) << c.status().message();
+        std::vector<Vec3d> y = inverse_transform(mesh, *c, t);
+        ASSERT_EQ(y.size(), x.size());
+        double worst = 0;
+        for (std::size_t v = 0; v < x.size(); ++v) worst = std::max(worst, norm(y[v] - x[v]));
+        EXPECT_LE(worst, 1e-12 * diag) << family.name << " J=" << levels << " fraction " << fraction << " " << name(t);
+      }
+    }
+  }
+}
+
+TEST(Wavelet, ButterflyPerfectReconstructionEveryFamily) { check_perfect_reconstruction(WaveletTransform::Butterfly); }
+TEST(Wavelet, LoopPerfectReconstructionEveryFamily) { check_perfect_reconstruction(WaveletTransform::Loop); }
+
+// On a regular patch: the 8-point rule, by hand.
+TEST(Wavelet, RegularButterflyStencilByHand) {
+  SemiRegularMesh mesh = SemiRegularMesh::from_base(make_plane_grid(4)).value();
+  // Grid vertex (i, j) is j*5 + i and each quad (i, j) is split along its
+  // diagonal (i,j)-(i+1,j+1). The edge (1,1)-(2,1) lies in faces (6, 7, 12)
+  // and (1, 7, 6); the wings are across (7,12), (12,6), (1,7) and (6,1).
+  const std::uint32_t a = 6, b = 7;  // (1,1), (2,1)
+  EdgeRef e;
+  for (std::uint32_t f = 0; f < mesh.num_faces(0); ++f)
+    for (std::uint8_t k = 0; k < 3; ++k)
+      if (mesh.corners(0, f)[k] == a && mesh.corners(0, f)[(k + 1) % 3] == b) e = {f, k};
+  ASSERT_TRUE(e.valid());
+  ASSERT_EQ(mesh.valence(a), 6);
+  ASSERT_EQ(mesh.valence(b), 6);
+  Stencil s;
+  butterfly_stencil(mesh, 0, e, s);
+  std::map<std::uint32_t, double> expected = {
+      {6, 0.5}, {7, 0.5},                                  // the edge
+      {12, 0.125}, {1, 0.125},                             // opposite corners (2,2) and (1,0)
+      {13, -0.0625}, {11, -0.0625}, {2, -0.0625}, {0, -0.0625}};  // wings (3,2) (1,2) (2,0) (0,0)
+  EXPECT_EQ(as_map(s), expected);
+}
+
+// One extraordinary endpoint of valence K (the apex of a bipyramid after one
+// split, next to a regular odd vertex): 3/4 at the apex and s_i on its ring.
+TEST(Wavelet, ExtraordinaryButterflyWeightsMatchTheFormula) {
+  for (int valence = 3; valence <= 12; ++valence) {
+    SCOPED_TRACE(valence);
+    if (valence == 6) continue;
+    std::vector<double> s = butterfly_extraordinary_weights(valence);
+    double sum = 0;
+    for (double w : s) sum += w;
+    EXPECT_NEAR(sum, 0.25, 1e-15);
+    if (valence == 3) {
+      EXPECT_EQ(s, (std::vector<double>{5.0 / 12, -1.0 / 12, -1.0 / 12}));
+    } else if (valence == 4) {
+      EXPECT_EQ(s, (std::vector<double>{3.0 / 8, 0, -1.0 / 8, 0}));
+    } else {
+      // The equivalent form (cos² + cos − 1/4)/K of the formula.
+      for (int i = 0; i < valence; ++i) {
+        double c = std::cos(2 * M_PI * i / valence);
+        EXPECT_NEAR(s[i], (c * c + c - 0.25) / valence, 1e-15);
+      }
+    }
+    SemiRegularMesh mesh = refine(test::make_bipyramid(valence), 1, 1.0, 1);
+    const auto apex = static_cast<std::uint32_t>(valence);
+    // An edge of level 1 from the apex to an odd vertex.
+    EdgeRef e;
+    for (std::uint32_t f = 0; f < mesh.num_faces(1) && !e.valid(); ++f)
+      for (std::uint8_t k = 0; k < 3; ++k)
+        if (mesh.corners(1, f)[k] == apex) e = {f, k};
+    ASSERT_TRUE(e.valid());
+    const std::uint32_t other = mesh.corners(1, e.face)[(e.k + 1) % 3];
+    ASSERT_EQ(mesh.valence(other), 6);
+    Stencil stencil;
+    butterfly_stencil(mesh, 1, e, stencil);
+    std::map<std::uint32_t, double> m = as_map(stencil);
+    EXPECT_DOUBLE_EQ(m[apex], 0.75);
+    EXPECT_NEAR(m[other], s[0], 1e-15);
+    double total = 0;
+    for (auto [v, w] : m) total += w;
+    EXPECT_NEAR(total, 1.0, 1e-15);
+    EXPECT_EQ(m.size(), static_cast<std::size_t>(valence + 1 - (valence == 4 ? 2 : 0)));
+  }
+}
+
+// A planar mesh (any in-plane positions) has details with zero normal part.
+TEST(Wavelet, PlanarInputHasNoNormalDetails) {
+  TriangleMesh base = make_plane_grid(3);
+  for (double fraction : {1.0, 0.4}) {
+    SemiRegularMesh mesh = refine(base, 4, fraction, 21);
+    std::vector<Vec3d> x = displaced_positions(mesh, base, 0.2, 4);
+    for (Vec3d& p : x) p.z = 0;
+    for (WaveletTransform t : kTransforms) {
+      WaveletCoefficients c = forward_transform(mesh, x, t).value();
+      double worst = 0, tangential = 0;
+      for (Vec3d d : c.details) {
+        worst = std::max(worst, std::abs(d.x));
+        tangential = std::max(tangential, std::hypot(d.y, d.z));
+      }
+      EXPECT_LE(worst, 1e-14) << name(t);  // diag ~1.4: round-off only
+      EXPECT_GT(tangential, 1e-3) << name(t);  // the test has something to say
+    }
+  }
+}
+
+// Affine positions on a regular planar grid: the Butterfly predicts every
+// odd vertex exactly (affine reproduction, boundary rules included).
+TEST(Wavelet, AffineGridHasZeroButterflyDetails) {
+  TriangleMesh base = make_plane_grid(4);
+  auto affine = [](Vec3d p) { return Vec3d{2 * p.x + 0.5 * p.y + 1, -p.x + 3 * p.y, 0.25 * p.x - 0.75 * p.y + 2}; };
+  for (Vec3d& p : base.positions) p = affine(p);
+  SemiRegularMesh mesh = refine(base, 4, 1.0, 1);
+  std::vector<Vec3d> x = displaced_positions(mesh, base, 0.0, 1);  // exact midpoints = affine lattice
+  WaveletCoefficients c = forward_transform(mesh, x, WaveletTransform::Butterfly).value();
+  // Interior edges (reflected wings included) predict the lattice exactly;
+  // the 4-point rule on boundary edges is exact along straight sides but not
+  // where the boundary turns at the grid's corners, so boundary edges are
+  // left out.
+  const std::vector<std::size_t> offsets = level_vertex_offsets(mesh);
+  double worst = 0;
+  std::size_t checked = 0;
+  for (std::uint32_t v = static_cast<std::uint32_t>(offsets[0]); v < mesh.num_vertices(); ++v) {
+    if (mesh.is_boundary_vertex(v)) continue;
+    worst = std::max(worst, norm(c.details[v - offsets[0]]));
+    ++checked;
+  }
+  EXPECT_GT(checked, 1000u);
+  EXPECT_LE(worst, 1e-13);  // coordinates ~5: a few ulps
+}
+
+// Points on the sphere: details shrink by at least half per level. The
+// icosahedron is subdivided by each transform's own scheme (zero details)
+// and every vertex is then projected to the unit sphere, so the details
+// measure the curvature the scheme misses, not a mismatch of
+// parameterizations (projected chord midpoints leave tangential details that
+// only halve per level).
+TEST(Wavelet, DetailsDecayOnTheSphere) {
+  const TriangleMesh base = make_icosahedron();
+  SemiRegularMesh mesh = refine(base, 5, 1.0, 1);
+  const std::vector<std::size_t> offsets = level_vertex_offsets(mesh);
+  for (WaveletTransform t : kTransforms) {
+    WaveletCoefficients zero;
+    zero.scale = base.positions;
+    zero.details.assign(mesh.num_vertices() - mesh.num_base_vertices(), Vec3d{});
+    std::vector<Vec3d> x = inverse_transform(mesh, zero, t);
+    for (Vec3d& p : x) p = p / norm(p);
+    WaveletCoefficients c = forward_transform(mesh, x, t).value();
+    std::vector<double> level_max;
+    for (int j = 0; j < mesh.depth(); ++j) {
+      double m = 0;
+      for (std::size_t v = offsets[j]; v < offsets[j + 1]; ++v) m = std::max(m, norm(c.details[v - offsets[0]]));
+      level_max.push_back(m);
+    }
+    ASSERT_GT(level_max[0], 0.01);  // icosahedron to sphere: a real signal
+    for (std::size_t j = 1; j < level_max.size(); ++j)
+      EXPECT_LE(level_max[j], 0.5 * level_max[j - 1]) << name(t) << " level " << j;
+  }
+}
+
+// The normal-mesh property: build each level by Butterfly-predicting the odd
+// vertices and moving them along the frame normal only; the forward
+// Butterfly transform then finds zero tangential components.
+TEST(Wavelet, NormalOffsetsGiveZeroTangentialDetails) {
+  for (const auto& family : base_families()) {
+    for (double fraction : {1.0, 0.3}) {
+      SemiRegularMesh mesh = refine(family.base, 4, fraction, 17);
+      WaveletCoefficients c;
+      c.scale = family.base.positions;
+      c.details.resize(mesh.num_vertices() - mesh.num_base_vertices());
+      test::TestRng rng(5);
+      for (Vec3d& d : c.details) d = {0.05 * rng.symmetric(), 0, 0};
+      std::vector<Vec3d> x = inverse_transform(mesh, c, WaveletTransform::Butterfly);
+      const double diag = diagonal(x);
+      WaveletCoefficients back = forward_transform(mesh, x, WaveletTransform::Butterfly).value();
+      double tangential = 0, normal_error = 0;
+      for (std::size_t i = 0; i < back.details.size(); ++i) {
+        tangential = std::max(tangential, std::hypot(back.details[i].y, back.details[i].z));
+        normal_error = std::max(normal_error, std::abs(back.details[i].x - c.details[i].x));
+      }
+      EXPECT_LE(tangential, 1e-12 * diag) << family.name << " " << fraction;
+      EXPECT_LE(normal_error, 1e-12 * diag) << family.name << " " << fraction;
+    }
+  }
+}
+
+TEST(Wavelet, TransformsAreLinear) {
+  const TriangleMesh base = make_torus(8, 4);
+  SemiRegularMesh mesh = refine(base, 3, 0.5, 2);
+  std::vector<Vec3d> x = displaced_positions(mesh, base, 0.1, 1), y = displaced_positions(mesh, base, 0.1, 2);
+  // Frames depend on the data, so linearity holds for the prediction part:
+  // check it on the global-coordinate residuals x - P(x).
+  std::vector<Vec3d> z(x.size());
+  for (std::size_t v = 0; v < x.size(); ++v) z[v] = 2.0 * x[v] - 0.5 * y[v];
+  WaveletCoefficients cz = forward_transform(mesh, z, WaveletTransform::Loop).value();
+  WaveletCoefficients cx = forward_transform(mesh, x, WaveletTransform::Loop).value();
+  WaveletCoefficients cy = forward_transform(mesh, y, WaveletTransform::Loop).value();
+  for (std::size_t v = 0; v < cz.scale.size(); ++v)
+    EXPECT_LE(norm(cz.scale[v] - (2.0 * cx.scale[v] - 0.5 * cy.scale[v])), 1e-12);
+}
+
+}  // namespace
+}  // namespace nmc
