@@ -26,6 +26,11 @@ if(NMC_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Fuzz builds instrument the library too, so libFuzzer sees its coverage.
+if(NMC_BUILD_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Threads REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace nmc {
@@ -50,8 +51,9 @@ struct TriangleMesh {
 
 // Axis-aligned bounding box; empty() when min > max.
 struct BoundingBox {
-  Vec3d min{INFINITY, INFINITY, INFINITY};
-  Vec3d max{-INFINITY, -INFINITY, -INFINITY};
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  Vec3d min{kInf, kInf, kInf};
+  Vec3d max{-kInf, -kInf, -kInf};
   bool empty() const { return min.x > max.x; }
   double diagonal() const { return empty() ? 0.0 : norm(max - min); }
 };

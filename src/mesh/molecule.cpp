@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <unordered_map>
@@ -105,7 +106,8 @@ Result<TriangleMesh> generate_molecule(const MoleculeOptions& options) {
 
   // Grid box: the atoms' box plus a margin where the field is < kIsoLevel,
   // so the surface is closed inside the grid.
-  Vec3d lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  const double inf = std::numeric_limits<double>::infinity();
+  Vec3d lo{inf, inf, inf}, hi{-inf, -inf, -inf};
   for (const Atom& a : atoms)
     for (int k = 0; k < 3; ++k) {
       lo[k] = std::min(lo[k], a.center[k] - 2.0 * a.sigma);
