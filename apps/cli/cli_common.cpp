@@ -26,6 +26,11 @@ int report_error(const Status& status) {
   return exit_code_for(status);
 }
 
+int report_write_error(const Status& status) {
+  report_error(status);
+  return kExitCannotWrite;
+}
+
 void Progress::stage(const std::string& message) const {
   if (!quiet) std::cerr << "nmc: " << message << std::endl;
 }

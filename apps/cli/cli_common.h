@@ -25,6 +25,8 @@ int exit_code_for(const Status& status);
 
 // Prints "nmc: error: <message>" on stderr and returns exit_code_for(status).
 int report_error(const Status& status);
+// The same for a failure to write an output: exit code 4 whatever the status.
+int report_write_error(const Status& status);
 
 // Progress and stage messages on stderr, silenced by --quiet.
 struct Progress {

@@ -6,7 +6,9 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "nmc/generate.h"
+#include "mesh/nrm_format.h"
 #include "nmc/io.h"
+#include "wavelet/wavelet.h"
 
 namespace nmc::cli {
 namespace {
@@ -18,6 +20,7 @@ struct GenerateArgs {
   int resolution = MoleculeOptions{}.resolution;
   int detail = 4;
   double noise = 0;
+  int levels = 3;
   bool ascii = false, json = false, quiet = false;
 };
 
@@ -40,12 +43,42 @@ void perturb(TriangleMesh& mesh, double noise_rel, std::uint64_t seed) {
   }
 }
 
+bool is_nrm_path(const std::string& path) {
+  return path.size() >= 4 && path.compare(path.size() - 4, 4, ".nrm") == 0;
+}
+
+// A semi-regular surface: the shape as base mesh, refined uniformly with
+// Butterfly subdivision (zero details).
+int write_semi_regular(const GenerateArgs& args, const TriangleMesh& base, const Progress& progress) {
+  Result<SemiRegularMesh> hierarchy = SemiRegularMesh::from_base(base);
+  if (!hierarchy.ok()) return report_error(hierarchy.status());
+  SemiRegularSurface surface;
+  surface.mesh = std::move(hierarchy).value();
+  surface.mesh.split_uniformly(args.levels);
+  surface.mesh.canonicalize();
+  WaveletCoefficients zero;
+  zero.scale = base.positions;
+  zero.details.assign(surface.mesh.num_vertices() - surface.mesh.num_base_vertices(), Vec3d{});
+  surface.positions = inverse_transform(surface.mesh, zero, WaveletTransform::Butterfly);
+  surface.source_vertices = surface.positions.size();
+  const std::string bytes = serialize_nrm(surface);
+  Status written = write_file_atomic(args.output, {reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()});
+  if (!written.ok()) return report_write_error(written);
+  progress.stage("generate: wrote " + args.output + " (" + std::to_string(args.levels) + " levels, " +
+                 std::to_string(surface.positions.size()) + " vertices)");
+  if (args.json)
+    print_json({{"shape", args.shape}, {"output", args.output}, {"levels", args.levels},
+                {"vertices", surface.positions.size()}, {"bytes", bytes.size()}});
+  return kExitOk;
+}
+
 int run_generate(const GenerateArgs& args) {
   Progress progress{args.quiet};
   auto start = std::chrono::steady_clock::now();
   // Validate the output path before any work: an unknown extension is a usage problem.
+  const bool nrm = is_nrm_path(args.output);
   Result<MeshFormat> format = mesh_format_from_path(args.output);
-  if (!format.ok()) return report_error(format.status().with_prefix(args.output));
+  if (!nrm && !format.ok()) return report_error(format.status().with_prefix(args.output));
 
   TriangleMesh mesh;
   if (args.shape == "molecule") {
@@ -69,10 +102,11 @@ int run_generate(const GenerateArgs& args) {
     mesh = make_two_spheres(args.detail);
   }
   if (args.noise > 0) perturb(mesh, args.noise, args.seed);
+  if (nrm) return write_semi_regular(args, mesh, progress);
   WriteOptions write_options;
   write_options.ascii = args.ascii;
   Status written = write_mesh(args.output, mesh, write_options);
-  if (!written.ok()) return report_error(written);
+  if (!written.ok()) return report_write_error(written);
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   progress.stage("generate: wrote " + args.output + " (" + std::to_string(mesh.positions.size()) +
                  " vertices, " + std::to_string(mesh.triangles.size()) + " faces)");
@@ -92,7 +126,12 @@ Runner add_generate_command(CLI::App& app) {
   app.add_option("shape", args->shape, "molecule | icosphere | torus | plane | cylinder | two-spheres")
       ->check(CLI::IsMember({"molecule", "icosphere", "torus", "plane", "cylinder", "two-spheres"}))
       ->capture_default_str();
-  app.add_option("-o,--output", args->output, "Output mesh (.ply, .obj or .off)")->required();
+  app.add_option("-o,--output", args->output,
+                 "Output mesh (.ply, .obj or .off), or .nrm: the shape as a base mesh refined uniformly")
+      ->required();
+  app.add_option("--levels", args->levels, ".nrm output: levels of Butterfly subdivision")
+      ->check(CLI::Range(0, 8))
+      ->capture_default_str();
   app.add_option("--seed", args->seed, "Molecule: seed of the side groups and jitter")->capture_default_str();
   app.add_option("--resolution", args->resolution, "Molecule: grid cells along the longest side")
       ->check(CLI::Range(8, 1024))

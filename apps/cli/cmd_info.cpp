@@ -1,4 +1,5 @@
 // nmc info: counts, topology and bounding box of a mesh.
+#include <cctype>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -7,6 +8,7 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "nmc/io.h"
+#include "mesh/nrm_format.h"
 #include "nmc/mesh.h"
 
 namespace nmc::cli {
@@ -36,6 +38,7 @@ nlohmann::json info_json(const std::string& path, const MeshInfo& info) {
           {"non_manifold_vertices", info.non_manifold_vertices},
           {"manifold", info.non_manifold_edges == 0 && info.non_manifold_vertices == 0},
           {"degenerate_faces", info.degenerate_faces},
+          {"zero_area_faces", info.zero_area_faces},
           {"duplicate_faces", info.duplicate_faces},
           {"euler_characteristic", info.euler_characteristic},
           {"genus", info.genus},
@@ -46,7 +49,64 @@ nlohmann::json info_json(const std::string& path, const MeshInfo& info) {
           {"surface_area", info.surface_area}};
 }
 
+bool has_extension(const std::string& path, const std::string& ext) {
+  if (path.size() < ext.size()) return false;
+  std::string tail = path.substr(path.size() - ext.size());
+  for (char& c : tail) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return tail == ext;
+}
+
+// A semi-regular remesh (.nrm): its levels and counts.
+int run_nrm_info(const InfoArgs& args) {
+  Result<std::vector<std::uint8_t>> bytes = read_file_bytes(args.input);
+  if (!bytes.ok()) return report_error(bytes.status());
+  Result<SemiRegularSurface> surface = parse_nrm(*bytes);
+  if (!surface.ok()) return report_error(surface.status().with_prefix(args.input));
+  const SemiRegularMesh& mesh = surface->mesh;
+  const TriangleMesh extracted = mesh.extract(surface->positions);
+  const MeshInfo info = compute_mesh_info(extracted);
+  nlohmann::json levels = nlohmann::json::array();
+  for (int j = 0; j <= mesh.depth(); ++j) {
+    std::size_t split = 0;
+    for (std::uint32_t f = 0; f < mesh.num_faces(j); ++f) split += mesh.is_split(j, f);
+    levels.push_back({{"level", j},
+                      {"faces", mesh.num_faces(j)},
+                      {"split_faces", split},
+                      {"vertices_up_to", mesh.num_vertices_up_to(j)}});
+  }
+  nlohmann::json doc = {{"file", args.input},
+                        {"type", "nrm"},
+                        {"source_vertices", surface->source_vertices},
+                        {"base_vertices", mesh.num_base_vertices()},
+                        {"base_faces", mesh.num_faces(0)},
+                        {"levels", mesh.depth()},
+                        {"vertices", mesh.num_vertices()},
+                        {"faces", extracted.triangles.size()},
+                        {"per_level", levels},
+                        {"genus", info.genus},
+                        {"components", info.components},
+                        {"boundary_loops", info.boundary_loops},
+                        {"bbox_diag", info.bbox_diag}};
+  if (args.json) {
+    print_json(doc);
+    return kExitOk;
+  }
+  std::printf("%s (semi-regular remesh)\n", args.input.c_str());
+  std::printf("  base                  %zu vertices, %zu faces\n", mesh.num_base_vertices(), mesh.num_faces(0));
+  std::printf("  levels                %d\n", mesh.depth());
+  for (const auto& level : levels)
+    std::printf("    level %d: %zu faces (%zu split), %zu vertices up to this level\n", level["level"].get<int>(),
+                level["faces"].get<std::size_t>(), level["split_faces"].get<std::size_t>(),
+                level["vertices_up_to"].get<std::size_t>());
+  std::printf("  vertices              %zu\n", mesh.num_vertices());
+  std::printf("  extracted faces       %zu (genus %lld, %zu components, %zu boundary loops)\n", extracted.triangles.size(),
+              info.genus, info.components, info.boundary_loops);
+  std::printf("  source vertices       %llu\n", static_cast<unsigned long long>(surface->source_vertices));
+  return kExitOk;
+}
+
 int run_info(const InfoArgs& args) {
+  if (has_extension(args.input, ".nrm")) return run_nrm_info(args);
   Result<TriangleMesh> mesh = read_mesh(args.input);
   if (!mesh.ok()) return report_error(mesh.status());
   MeshInfo info = compute_mesh_info(*mesh);
@@ -63,7 +123,8 @@ int run_info(const InfoArgs& args) {
   std::printf("  boundary loops        %zu (%zu boundary edges)\n", info.boundary_loops, info.boundary_edges);
   std::printf("  non-manifold          %zu edges, %zu vertices\n", info.non_manifold_edges,
               info.non_manifold_vertices);
-  std::printf("  degenerate faces      %zu\n", info.degenerate_faces);
+  std::printf("  degenerate faces      %zu repeated-index, %zu zero-area\n", info.degenerate_faces,
+              info.zero_area_faces);
   std::printf("  duplicate faces       %zu\n", info.duplicate_faces);
   std::printf("  euler characteristic  %lld\n", info.euler_characteristic);
   std::printf("  genus                 %lld\n", info.genus);
@@ -81,7 +142,7 @@ int run_info(const InfoArgs& args) {
 
 Runner add_info_command(CLI::App& app) {
   auto args = std::make_shared<InfoArgs>();
-  app.add_option("file", args->input, "A mesh (.ply, .obj, .off)")->required();
+  app.add_option("file", args->input, "A mesh (.ply, .obj, .off) or a semi-regular remesh (.nrm)")->required();
   app.add_flag("--json", args->json, "Print a JSON object on stdout");
   app.add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   return [args] { return run_info(*args); };

@@ -58,6 +58,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "nmc/mesh.h"
 #include "nmc/status.h"
@@ -77,6 +78,10 @@ Result<TriangleMesh> parse_mesh(std::span<const std::uint8_t> bytes, MeshFormat 
 // the file cannot be read; the message starts with the path. Every error
 // message starts with the path, e.g. "<path>: off: line 12: ...".
 Result<TriangleMesh> read_mesh(const std::string& path);
+
+// Reads a whole file (any content, up to 4 GiB). IoError or ResourceLimit;
+// messages start with the path.
+Result<std::vector<std::uint8_t>> read_file_bytes(const std::string& path);
 
 struct WriteOptions {
   bool ascii = false;  // PLY only: ASCII instead of binary little-endian

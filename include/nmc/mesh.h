@@ -73,8 +73,10 @@ std::size_t count_referenced_vertices(const TriangleMesh& mesh);
 // - non_manifold_edges: edges with more than two faces;
 // - non_manifold_vertices: vertices whose incident faces form more than one
 //   fan (connected through the manifold edges around the vertex);
-// - degenerate_faces: a repeated index, or zero area in exact arithmetic of
-//   the stored coordinates (collinear corners);
+// - degenerate_faces: faces that repeat a vertex index (not a triangle
+//   topologically; the MANIFEST's definition);
+// - zero_area_faces: faces with distinct indices whose corners are collinear
+//   or coincide in exact arithmetic of the stored coordinates (ogre.off has 4);
 // - duplicate_faces: faces with the same vertex set as an earlier face;
 // - euler_characteristic = referenced_vertices − edges + faces, and
 //   genus = (2·components − χ − boundary_loops) / 2 (summed over components);
@@ -93,6 +95,7 @@ struct MeshInfo {
   std::size_t non_manifold_edges = 0;
   std::size_t non_manifold_vertices = 0;
   std::size_t degenerate_faces = 0;
+  std::size_t zero_area_faces = 0;
   std::size_t duplicate_faces = 0;
   long long euler_characteristic = 0;
   long long genus = 0;

@@ -117,6 +117,16 @@ Result<TriangleMesh> parse_mesh(std::span<const std::uint8_t> bytes, MeshFormat 
   }
 }
 
+Result<std::vector<std::uint8_t>> read_file_bytes(const std::string& path) {
+  std::vector<std::uint8_t> bytes;
+  try {
+    NMC_RETURN_IF_ERROR(read_file(path, bytes));
+  } catch (const std::bad_alloc&) {
+    return resource_limit(path + ": out of memory reading the file");
+  }
+  return bytes;
+}
+
 Result<TriangleMesh> read_mesh(const std::string& path) {
   const Result<MeshFormat> format_or = mesh_format_from_path(path);
   if (!format_or.ok()) return format_or.status().with_prefix(path);

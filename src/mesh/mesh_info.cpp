@@ -89,7 +89,11 @@ MeshInfo compute_mesh_info(const TriangleMesh& mesh) {
     Vec3d n = cross(b - a, c - a);
     info.surface_area += 0.5 * norm(n);
     bool repeated = t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
-    if (repeated || (n.x == 0 && n.y == 0 && n.z == 0)) ++info.degenerate_faces;
+    if (repeated) {
+      ++info.degenerate_faces;
+    } else if (n.x == 0 && n.y == 0 && n.z == 0) {
+      ++info.zero_area_faces;
+    }
     for (int k = 0; k < 3; ++k) {
       std::uint32_t u = t[k], v = t[(k + 1) % 3];
       if (u == v) continue;  // a repeated index is not an edge

@@ -157,6 +157,8 @@ TEST(Cli, InfoMatchesTheManifestOnEverySharedMesh) {
     EXPECT_EQ(j["non_manifold_edges"].get<int>(), 0);
     EXPECT_EQ(j["non_manifold_vertices"].get<int>(), row.non_manifold_vertices);
     EXPECT_EQ(j["degenerate_faces"].get<int>(), 0);
+    // Not in the MANIFEST: four ogre faces have collinear corners.
+    EXPECT_EQ(j["zero_area_faces"].get<int>(), std::string(row.file) == "ogre.off" ? 4 : 0);
     EXPECT_EQ(j["duplicate_faces"].get<int>(), 0);
     EXPECT_EQ(j["euler_characteristic"].get<int>(), row.euler);
     EXPECT_EQ(j["genus"].get<int>(), row.genus);
@@ -192,6 +194,28 @@ TEST(Cli, MetricReportsConsistentFigures) {
             std::max(j["a_to_b"]["rms"].get<double>(), j["b_to_a"]["rms"].get<double>()));
   EXPECT_EQ(j["samples"].get<int>(), 20000);
   EXPECT_GE(j["a_to_b"]["samples"].get<int>(), 20000);
+}
+
+TEST(Cli, InfoOnASemiRegularRemesh) {
+  std::string dir = test::make_temp_dir();
+  std::string path = dir + "/torus.nrm";
+  ASSERT_EQ(run_command(nmc_cmd("generate torus --detail 1 --levels 3 -q -o " + path)).exit_code, 0);
+  nlohmann::json j = run_json("info --json " + path);
+  ASSERT_FALSE(j.is_discarded());
+  EXPECT_EQ(j["type"], "nrm");
+  EXPECT_EQ(j["levels"].get<int>(), 3);
+  EXPECT_EQ(j["base_vertices"].get<int>(), 32);  // an 8x4 torus
+  EXPECT_EQ(j["base_faces"].get<int>(), 64);
+  EXPECT_EQ(j["faces"].get<int>(), 64 * 64);      // three uniform 1-to-4 splits
+  EXPECT_EQ(j["vertices"].get<int>(), 32 * 64);   // a closed torus: V = F / 2
+  EXPECT_EQ(j["genus"].get<int>(), 1);
+  // A damaged .nrm is a parse error (exit 2) naming the file.
+  std::vector<std::uint8_t> bytes = test::read_file_bytes(path);
+  std::string cut(bytes.begin(), bytes.begin() + 40);
+  test::write_file_bytes(dir + "/cut.nrm", cut);
+  test::CommandResult r = run_command(nmc_cmd("info " + dir + "/cut.nrm"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("cut.nrm: nrm: byte"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -109,7 +109,8 @@ TEST(MeshInfo, NonManifoldEdgeDegenerateAndDuplicateFaces) {
   MeshInfo info = compute_mesh_info(mesh);
   EXPECT_EQ(info.non_manifold_edges, 1u);
   EXPECT_EQ(info.duplicate_faces, 1u);
-  EXPECT_EQ(info.degenerate_faces, 2u);
+  EXPECT_EQ(info.degenerate_faces, 1u);  // the repeated index
+  EXPECT_EQ(info.zero_area_faces, 1u);   // the collinear one
   EXPECT_FALSE(info.consistently_oriented);
 }
 

@@ -36,6 +36,7 @@ TEST(Molecule, DefaultIsAClosedManifoldWithHandles) {
   EXPECT_EQ(info.non_manifold_edges, 0u);
   EXPECT_EQ(info.non_manifold_vertices, 0u);
   EXPECT_EQ(info.degenerate_faces, 0u);
+  EXPECT_EQ(info.zero_area_faces, 0u);
   EXPECT_EQ(info.duplicate_faces, 0u);
   EXPECT_GE(info.genus, 1);
   EXPECT_TRUE(info.consistently_oriented);
