@@ -12,6 +12,17 @@
 // PSNR = 20·log10(diag / symmetric RMS). Unreferenced vertices are ignored.
 // Deterministic for a given seed; the work is split over `threads` threads
 // (0 = all cores) in a way that does not change the result.
+//
+// Details of the sample set and of the distances:
+// - When `samples` is below the number of referenced vertices, every
+//   referenced vertex is still sampled (and no face point):
+//   OneSidedError::samples = max(samples, referenced vertices).
+// - Face points are area-uniform; zero-area faces are never sampled (as
+//   targets they count, as the segments they are).
+// - A face point on a triangle that the other mesh also has (the same three
+//   corner positions, in any order) has distance exactly 0, so d(A, A) = 0
+//   and its PSNR is +inf rather than the rounding of the sample points.
+// - measure_one_sided(A, B) equals measure_error(A, B).a_to_b bit for bit.
 #pragma once
 
 #include <cstddef>
@@ -45,8 +56,10 @@ struct ErrorReport {
   double psnr_db() const;
 };
 
-// InvalidArgument for bad options; InvalidMesh when A or B has no face of
-// positive area.
+// InvalidArgument for bad options (samples 0 or above 2^40, threads above
+// 1024); InvalidMesh when A or B has no face of positive area, an index out
+// of range or a non-finite referenced coordinate; ResourceLimit when memory
+// runs out. Never throws.
 Result<ErrorReport> measure_error(const TriangleMesh& a, const TriangleMesh& b,
                                   const MetricOptions& options = {});
 
