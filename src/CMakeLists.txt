@@ -18,16 +18,20 @@ file(GLOB NMC_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 file(GLOB NMC_IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)
 file(GLOB NMC_MESH_SOURCES CONFIGURE_DEPENDS mesh/*.cpp)
 file(GLOB NMC_METRIC_SOURCES CONFIGURE_DEPENDS metric/*.cpp)
-file(GLOB NMC_WAVELET_SOURCES CONFIGURE_DEPENDS wavelet/*.cpp)
+# The decoder path links nmc_wavelet (stencils, inverse) but not
+# nmc_wavelet_forward (the analysis, with its sparse solves).
+set(NMC_WAVELET_SOURCES wavelet/stencil.cpp wavelet/wavelet.cpp)
+set(NMC_WAVELET_FORWARD_SOURCES wavelet/wavelet_forward.cpp)
 
 nmc_add_library(nmc_core SOURCES ${NMC_CORE_SOURCES})
 nmc_add_library(nmc_mesh SOURCES ${NMC_MESH_SOURCES} DEPS nmc_core)
 nmc_add_library(nmc_io SOURCES ${NMC_IO_SOURCES} DEPS nmc_core)
 nmc_add_library(nmc_metric SOURCES ${NMC_METRIC_SOURCES} DEPS nmc_mesh Threads::Threads
   PRIVATE_DEPS embree)
-nmc_add_library(nmc_wavelet SOURCES ${NMC_WAVELET_SOURCES} DEPS nmc_mesh PRIVATE_DEPS Eigen3::Eigen)
+nmc_add_library(nmc_wavelet SOURCES ${NMC_WAVELET_SOURCES} DEPS nmc_mesh)
+nmc_add_library(nmc_wavelet_forward SOURCES ${NMC_WAVELET_FORWARD_SOURCES} DEPS nmc_wavelet PRIVATE_DEPS Eigen3::Eigen)
 
 add_library(nmc INTERFACE)
 add_library(nmc::nmc ALIAS nmc)
-target_link_libraries(nmc INTERFACE nmc_core nmc_io nmc_mesh nmc_metric nmc_wavelet)
+target_link_libraries(nmc INTERFACE nmc_core nmc_io nmc_mesh nmc_metric nmc_wavelet nmc_wavelet_forward)
 install(TARGETS nmc EXPORT nmcTargets)

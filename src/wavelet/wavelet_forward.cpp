@@ -1,0 +1,77 @@
+// The forward Butterfly and Loop wavelet transforms (encoder side). See
+// wavelet.h; the Loop analysis solves one sparse system per level (Eigen).
+#include <Eigen/Sparse>
+#include <Eigen/SparseLU>
+
+#include <string>
+
+#include "wavelet/stencil.h"
+#include "wavelet/wavelet.h"
+#include "wavelet/wavelet_shared.h"
+
+namespace nmc {
+
+using detail::even_handles;
+using detail::EvenHandle;
+using detail::predict;
+
+Result<WaveletCoefficients> forward_transform(const SemiRegularMesh& mesh, std::span<const Vec3d> positions,
+                                              WaveletTransform transform) {
+  if (positions.size() != mesh.num_vertices())
+    return invalid_argument("forward_transform: " + std::to_string(positions.size()) + " positions for " +
+                            std::to_string(mesh.num_vertices()) + " vertices");
+  const std::vector<std::size_t> offsets = level_vertex_offsets(mesh);
+  const std::size_t base = mesh.num_base_vertices();
+  WaveletCoefficients out;
+  out.details.resize(mesh.num_vertices() - base);
+  Stencil scratch;
+  // `fine` holds level-(j+1) positions of ids [0, V_{j+1}).
+  std::vector<Vec3d> fine(positions.begin(), positions.end());
+  for (int level = mesh.depth() - 1; level >= 0; --level) {
+    const std::size_t v_begin = offsets[static_cast<std::size_t>(level)];
+    const std::size_t v_end = offsets[static_cast<std::size_t>(level) + 1];
+    std::vector<Vec3d> coarse(fine.begin(), fine.begin() + static_cast<std::ptrdiff_t>(v_begin));
+    if (transform == WaveletTransform::Loop) {
+      // Solve A·coarse = fine_even, A's rows: Loop's even rule for refined
+      // vertices, identity for the others. A is neither symmetric nor
+      // diagonally dominant at valence 3: sparse LU.
+      const std::vector<EvenHandle> handles = even_handles(mesh, level, v_begin);
+      std::vector<Eigen::Triplet<double>> triplets;
+      triplets.reserve(v_begin * 7);
+      for (std::size_t v = 0; v < v_begin; ++v) {
+        const auto row = static_cast<int>(v);
+        if (handles[v].face == kNoIndex) {
+          triplets.emplace_back(row, row, 1.0);
+          continue;
+        }
+        loop_even_stencil(mesh, level, handles[v].face, handles[v].corner, scratch);
+        for (const auto& [u, w] : scratch) triplets.emplace_back(row, static_cast<int>(u), w);
+      }
+      const auto n = static_cast<Eigen::Index>(v_begin);
+      Eigen::SparseMatrix<double> a(n, n);
+      a.setFromTriplets(triplets.begin(), triplets.end());
+      Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
+      solver.compute(a);
+      if (solver.info() != Eigen::Success)
+        return internal_error("Loop analysis: factorization failed at level " + std::to_string(level));
+      Eigen::MatrixXd rhs(n, 3);
+      for (Eigen::Index v = 0; v < n; ++v)
+        for (int c = 0; c < 3; ++c) rhs(v, c) = fine[static_cast<std::size_t>(v)][c];
+      Eigen::MatrixXd x = solver.solve(rhs);
+      if (solver.info() != Eigen::Success)
+        return internal_error("Loop analysis: solve failed at level " + std::to_string(level));
+      for (Eigen::Index v = 0; v < n; ++v)
+        coarse[static_cast<std::size_t>(v)] = {x(v, 0), x(v, 1), x(v, 2)};
+    }
+    for (std::size_t v = v_begin; v < v_end; ++v) {
+      const EdgeRef e = mesh.parent_edge(static_cast<std::uint32_t>(v));
+      const Vec3d p = predict(mesh, level, e, transform, coarse, scratch);
+      out.details[v - base] = local_frame(mesh, level, e, coarse).to_local(fine[v] - p);
+    }
+    fine = std::move(coarse);
+  }
+  out.scale = std::move(fine);
+  return out;
+}
+
+}  // namespace nmc

@@ -1,0 +1,38 @@
+// Pieces both halves of the wavelet transform use (internal).
+#pragma once
+
+#include <vector>
+
+#include "mesh/semi_regular_mesh.h"
+#include "wavelet/stencil.h"
+#include "wavelet/wavelet.h"
+
+namespace nmc::detail {
+
+// Odd vertex v (born at level+1): the predicted point and frame from the
+// level's positions.
+inline Vec3d predict(const SemiRegularMesh& mesh, int level, EdgeRef e, WaveletTransform transform,
+              std::span<const Vec3d> positions, Stencil& scratch) {
+  if (transform == WaveletTransform::Butterfly) return butterfly_predict(mesh, level, e, positions, scratch);
+  loop_odd_stencil(mesh, level, e, scratch);
+  return apply_stencil(scratch, positions);
+}
+
+// For each vertex of level j that is a corner of a split face of level j:
+// one (face, corner) handle to read its ring from; others have kNoIndex.
+struct EvenHandle {
+  std::uint32_t face = kNoIndex;
+  int corner = 0;
+};
+inline std::vector<EvenHandle> even_handles(const SemiRegularMesh& mesh, int level, std::size_t num_even) {
+  std::vector<EvenHandle> handles(num_even);
+  for (std::uint32_t f = 0; f < mesh.num_faces(level); ++f) {
+    if (!mesh.is_split(level, f)) continue;
+    const Triangle& t = mesh.corners(level, f);
+    for (int c = 0; c < 3; ++c)
+      if (handles[t[c]].face == kNoIndex) handles[t[c]] = {f, c};
+  }
+  return handles;
+}
+
+}  // namespace nmc::detail
