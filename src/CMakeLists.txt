@@ -29,9 +29,11 @@ nmc_add_library(nmc_io SOURCES ${NMC_IO_SOURCES} DEPS nmc_core)
 nmc_add_library(nmc_metric SOURCES ${NMC_METRIC_SOURCES} DEPS nmc_mesh Threads::Threads
   PRIVATE_DEPS embree)
 nmc_add_library(nmc_wavelet SOURCES ${NMC_WAVELET_SOURCES} DEPS nmc_mesh)
+file(GLOB NMC_REMESH_SOURCES CONFIGURE_DEPENDS remesh/*.cpp)
 nmc_add_library(nmc_wavelet_forward SOURCES ${NMC_WAVELET_FORWARD_SOURCES} DEPS nmc_wavelet PRIVATE_DEPS Eigen3::Eigen)
+nmc_add_library(nmc_remesh SOURCES ${NMC_REMESH_SOURCES} DEPS nmc_wavelet nmc_metric PRIVATE_DEPS embree)
 
 add_library(nmc INTERFACE)
 add_library(nmc::nmc ALIAS nmc)
-target_link_libraries(nmc INTERFACE nmc_core nmc_io nmc_mesh nmc_metric nmc_wavelet nmc_wavelet_forward)
+target_link_libraries(nmc INTERFACE nmc_core nmc_io nmc_mesh nmc_metric nmc_wavelet nmc_wavelet_forward nmc_remesh)
 install(TARGETS nmc EXPORT nmcTargets)

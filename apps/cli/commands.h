@@ -13,5 +13,6 @@ using Runner = std::function<int()>;
 Runner add_generate_command(CLI::App& app);
 Runner add_info_command(CLI::App& app);
 Runner add_metric_command(CLI::App& app);
+Runner add_remesh_command(CLI::App& app);
 
 }  // namespace nmc::cli

@@ -34,6 +34,7 @@ int run(int argc, char** argv) {
   add(nmc::cli::add_generate_command, "generate", "Generate a mesh we own (the default 'molecule', or a test shape)");
   add(nmc::cli::add_info_command, "info", "Print a mesh's counts, topology and bounding box");
   add(nmc::cli::add_metric_command, "metric", "METRO-style error between two meshes (A is the reference)");
+  add(nmc::cli::add_remesh_command, "remesh", "Normal remesh of a mesh (.nrm for encode, or a mesh to view)");
 
   try {
     app.parse(argc, argv);

@@ -196,6 +196,30 @@ TEST(Cli, MetricReportsConsistentFigures) {
   EXPECT_GE(j["a_to_b"]["samples"].get<int>(), 20000);
 }
 
+TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
+  std::string dir = test::make_temp_dir();
+  const std::string in = dir + "/m.ply";
+  ASSERT_EQ(run_command(nmc_cmd("generate molecule -q --resolution 32 -o " + in)).exit_code, 0);
+  nlohmann::json j = run_json("remesh -q --json --metric-samples 20000 " + in + " -o " + dir + "/m.nrm");
+  ASSERT_FALSE(j.is_discarded());
+  for (const char* key : {"base_vertices", "levels", "vertices", "faces", "non_normal", "non_normal_fraction",
+                          "rms_rel", "max_rel", "psnr_db", "seconds"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  const int input_vertices = j["input_vertices"].get<int>();
+  EXPECT_GE(j["vertices"].get<int>(), input_vertices * 7 / 10);  // about as many as the input
+  EXPECT_LE(j["vertices"].get<int>(), input_vertices * 3 / 2);
+  EXPECT_GT(j["psnr_db"].get<double>(), 50.0);  // measured ~59 dB at this size
+  EXPECT_LT(j["non_normal_fraction"].get<double>(), 0.25);
+  nlohmann::json info = run_json("info --json " + dir + "/m.nrm");
+  EXPECT_EQ(info["genus"].get<int>(), 1);
+  EXPECT_EQ(info["vertices"].get<int>(), j["vertices"].get<int>());
+  // A non-manifold input stops with exit 5 and no output.
+  test::write_file_bytes(dir + "/fin.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n");
+  test::CommandResult r = run_command(nmc_cmd("remesh -q " + dir + "/fin.off -o " + dir + "/fin.nrm"));
+  EXPECT_EQ(r.exit_code, 5) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/fin.nrm"));
+}
+
 TEST(Cli, InfoOnASemiRegularRemesh) {
   std::string dir = test::make_temp_dir();
   std::string path = dir + "/torus.nrm";

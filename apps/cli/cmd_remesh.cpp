@@ -1,0 +1,111 @@
+// nmc remesh: an irregular mesh to a semi-regular normal mesh (.nrm for
+// `nmc encode`, or a mesh file for viewing).
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "mesh/nrm_format.h"
+#include "nmc/io.h"
+#include "nmc/metric.h"
+#include "nmc/remesh.h"
+
+namespace nmc::cli {
+namespace {
+
+struct RemeshArgs {
+  std::string input, output;
+  RemeshOptions options;
+  std::size_t metric_samples = 300000;
+  bool parametric = false, json = false, quiet = false;
+};
+
+int run_remesh(RemeshArgs args) {
+  Progress progress{args.quiet};
+  const bool nrm = args.output.size() >= 4 && args.output.compare(args.output.size() - 4, 4, ".nrm") == 0;
+  if (!nrm) {
+    Result<MeshFormat> format = mesh_format_from_path(args.output);
+    if (!format.ok()) return report_error(format.status().with_prefix(args.output));
+  }
+  Status valid = args.options.validate();
+  if (!valid.ok()) return report_error(valid);
+  Result<TriangleMesh> input = read_mesh(args.input);
+  if (!input.ok()) return report_error(input.status());
+  args.options.quiet = args.quiet;
+  args.options.pierce = !args.parametric;
+  auto start = std::chrono::steady_clock::now();
+  Result<RemeshResult> result = normal_remesh(*input, args.options);
+  if (!result.ok()) return report_error(result.status().with_prefix(args.input));
+  const RemeshStats& s = result->stats;
+  const SemiRegularSurface& surface = *result->surface;
+  TriangleMesh remesh = surface.mesh.extract(surface.positions);
+  Status written;
+  if (nrm) {
+    const std::string bytes = serialize_nrm(surface);
+    written = write_file_atomic(args.output, {reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()});
+  } else {
+    written = write_mesh(args.output, remesh);
+  }
+  if (!written.ok()) return report_write_error(written);
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  progress.stage("remesh: measuring the remesh against the input (" + std::to_string(args.metric_samples) + " samples)");
+  auto metric_start = std::chrono::steady_clock::now();
+  MetricOptions metric_options;
+  metric_options.samples = args.metric_samples;
+  Result<ErrorReport> error = measure_error(*input, remesh, metric_options);
+  if (!error.ok()) return report_error(error.status());
+  const double metric_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - metric_start).count();
+  const double fraction = s.vertices > s.base_vertices
+                              ? static_cast<double>(s.non_normal) / static_cast<double>(s.vertices - s.base_vertices)
+                              : 0.0;
+  progress.stage("remesh: " + std::to_string(s.base_vertices) + " base vertices, " + std::to_string(s.levels) +
+                 " levels, " + std::to_string(s.vertices) + " vertices, " + std::to_string(s.non_normal) +
+                 " non-normal, PSNR " + std::to_string(error->psnr_db()) + " dB; wrote " + args.output);
+  if (args.json)
+    print_json({{"input", args.input},
+                {"output", args.output},
+                {"input_vertices", s.input_vertices},
+                {"base_vertices", s.base_vertices},
+                {"base_faces", s.base_faces},
+                {"levels", s.levels},
+                {"vertices", s.vertices},
+                {"faces", s.faces},
+                {"non_normal", s.non_normal},
+                {"non_normal_fraction", fraction},
+                {"split_bowties", s.split_bowties},
+                {"rms_rel", error->rms_rel()},
+                {"max_rel", error->max_rel()},
+                {"psnr_db", json_number(error->psnr_db())},
+                {"seconds", {{"simplify", s.seconds_simplify}, {"refine", s.seconds_refine}, {"total", total},
+                             {"metric", metric_seconds}}}});
+  return kExitOk;
+}
+
+}  // namespace
+
+Runner add_remesh_command(CLI::App& app) {
+  auto args = std::make_shared<RemeshArgs>();
+  app.add_option("input", args->input, "Input mesh (.ply, .obj, .off)")->required();
+  app.add_option("-o,--output", args->output, "Output: .nrm (for nmc encode) or a mesh (.ply, .obj, .off)")->required();
+  app.add_option("--base-vertices", args->options.base_vertices, "Base mesh size (0: automatic, ~sqrt(V)/2)")
+      ->check(CLI::Range(std::size_t{0}, std::size_t{1} << 24))
+      ->capture_default_str();
+  app.add_option("--levels", args->options.levels, "Maximum refinement depth")->check(CLI::Range(1, 12))->capture_default_str();
+  app.add_option("--max-error", args->options.max_error,
+                 "Stop refining faces whose error is below this (relative to the diagonal; 0: use the vertex budget)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--max-vertices", args->options.max_vertices, "Vertex budget (0: the input's vertex count)")
+      ->capture_default_str();
+  app.add_option("--metric-samples", args->metric_samples, "Samples per direction for the reported error")
+      ->check(CLI::Range(std::size_t{1000}, std::size_t{1} << 26))
+      ->capture_default_str();
+  app.add_flag("--parametric", args->parametric, "No piercing: every new vertex at its parametric midpoint");
+  app.add_flag("--json", args->json, "Print a JSON report on stdout");
+  app.add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  return [args] { return run_remesh(*args); };
+}
+
+}  // namespace nmc::cli

@@ -1,0 +1,62 @@
+// nmc/remesh.h — normal remeshing: an irregular mesh in, a semi-regular
+// normal mesh out (nearly one scalar per vertex).
+//
+// This work is based on: Guskov, Vidimče, Sweldens, Schröder, "Normal
+// Meshes" (2000); Lee et al., "MAPS" (1998); Khodakovsky, Guskov,
+// "Compression of Normal Meshes" (2003).
+//
+// Pipeline: clean the input (unreferenced vertices dropped, repeated-index
+// faces dropped, non-manifold "bow-tie" vertices split into one vertex per
+// fan); simplify it to a base mesh of the same topology by half-edge
+// collapses while parameterizing every input vertex over the base (MAPS);
+// then refine adaptively, largest error first: each new vertex is the hit of
+// the line through its Butterfly prediction along the frame normal (the very
+// functions of the wavelet transform) with the input, accepted when its
+// parameter lies inside the edge's two faces without folding them; else the
+// surface point at the parametric midpoint (a non-normal vertex).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "nmc/mesh.h"
+#include "nmc/status.h"
+
+namespace nmc {
+
+struct RemeshOptions {
+  std::size_t base_vertices = 0;  // 0: automatic (about sqrt(V)/2)
+  int levels = 6;                 // maximum depth J, [1, 12]
+  double max_error = 0;           // stop refining faces below this error (relative to the diagonal); 0: none
+  std::size_t max_vertices = 0;   // vertex budget; 0: as many as the input's referenced vertices
+  bool pierce = true;             // false: every new vertex at its parametric midpoint (MAPS-style remesh)
+  bool quiet = true;              // progress on stderr
+  Status validate() const;
+};
+
+struct RemeshStats {
+  std::size_t input_vertices = 0;  // referenced
+  std::size_t base_vertices = 0, base_faces = 0;
+  int levels = 0;
+  std::size_t vertices = 0, faces = 0;
+  std::size_t non_normal = 0;
+  std::size_t split_bowties = 0;  // non-manifold vertices split
+  std::size_t folded_faces = 0;   // children left folded in the parameter domain
+  double seconds_simplify = 0, seconds_refine = 0;
+};
+
+struct SemiRegularSurface;  // src/mesh/nrm_format.h
+
+struct RemeshResult {
+  std::shared_ptr<SemiRegularSurface> surface;
+  std::vector<char> non_normal;  // per vertex of surface->mesh (canonical order): 1 = parametric fallback
+  RemeshStats stats;
+};
+
+// InvalidMesh (exit 5) for inputs the remesher cannot take: non-manifold
+// edges, inconsistent orientation, no face.
+Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOptions& options = {});
+
+}  // namespace nmc

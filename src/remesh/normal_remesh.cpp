@@ -1,0 +1,631 @@
+// Normal remeshing: input cleaning, base domain, adaptive piercing. See
+// nmc/remesh.h for the method.
+//
+// Parameter domain. Each base face is identified with the reference
+// equilateral triangle (0,0), (1,0), (1/2, √3/2) of its own chart; a point of
+// an edge-adjacent base face enters that chart by unfolding the neighbour
+// across the shared edge (a rhombus). Every vertex of the semi-regular mesh
+// keeps a parameter (base face, barycentric); every face descends from one
+// base face ("root") and is tested in its root's chart. Points whose base
+// face is neither the root nor adjacent to it are not representable there:
+// hits on such input triangles are refused (their vertex then falls back).
+#include "nmc/remesh.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <queue>
+#include <string>
+#include <unordered_map>
+
+#include "mesh/nrm_format.h"
+#include "mesh/semi_regular_mesh.h"
+#include "metric/point_triangle.h"
+#include "remesh/simplify.h"
+#include "wavelet/stencil.h"
+
+namespace nmc {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+inline int next3(int k) { return k == 2 ? 0 : k + 1; }
+
+struct Vec2 {
+  double x = 0, y = 0;
+};
+inline Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
+inline Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
+inline Vec2 operator*(double s, Vec2 a) { return {s * a.x, s * a.y}; }
+inline double orient(Vec2 a, Vec2 b, Vec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
+
+constexpr Vec2 kCorner[3] = {{0.0, 0.0}, {1.0, 0.0}, {0.5, 0.8660254037844386}};
+constexpr double kRefArea2 = 0.8660254037844386;  // orient() of the reference triangle
+
+double elapsed(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// ---------------------------------------------------------------- cleaning
+
+struct CleanMesh {
+  TriangleMesh mesh;                   // referenced vertices only, bow-ties split
+  std::size_t split_bowties = 0;
+};
+
+Result<CleanMesh> clean_input(const TriangleMesh& input) {
+  CleanMesh out;
+  std::vector<std::uint32_t> index(input.positions.size(), kNoIndex);
+  for (const Triangle& t : input.triangles) {
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;  // not a triangle
+    Triangle u{};
+    for (int k = 0; k < 3; ++k) {
+      if (index[t[k]] == kNoIndex) {
+        index[t[k]] = static_cast<std::uint32_t>(out.mesh.positions.size());
+        out.mesh.positions.push_back(input.positions[t[k]]);
+      }
+      u[k] = index[t[k]];
+    }
+    out.mesh.triangles.push_back(u);
+  }
+  if (out.mesh.triangles.empty()) return invalid_mesh("remesh: the mesh has no face");
+  // Directed edges: each at most once (manifold edges, consistent orientation).
+  std::unordered_map<std::uint64_t, std::uint32_t> directed;
+  directed.reserve(out.mesh.triangles.size() * 3);
+  for (std::uint32_t f = 0; f < out.mesh.triangles.size(); ++f) {
+    const Triangle& t = out.mesh.triangles[f];
+    for (int k = 0; k < 3; ++k) {
+      std::uint64_t key = std::uint64_t{t[k]} << 32 | t[next3(k)];
+      if (!directed.emplace(key, f).second)
+        return invalid_mesh("remesh: edge (" + std::to_string(t[k]) + ", " + std::to_string(t[next3(k)]) +
+                            ") has more than two faces or inconsistently oriented faces");
+    }
+  }
+  // Bow-ties: a vertex whose faces form several fans gets one copy per fan.
+  const std::size_t nv = out.mesh.positions.size();
+  std::vector<std::vector<std::uint32_t>> vfaces(nv);
+  for (std::uint32_t f = 0; f < out.mesh.triangles.size(); ++f)
+    for (std::uint32_t v : out.mesh.triangles[f]) vfaces[v].push_back(f);
+  for (std::uint32_t v = 0; v < nv; ++v) {
+    const auto& faces = vfaces[v];
+    if (faces.size() < 2) continue;
+    // Union the faces around v that share an edge at v.
+    std::vector<std::uint32_t> group(faces.size());
+    for (std::uint32_t i = 0; i < group.size(); ++i) group[i] = i;
+    auto find = [&](std::uint32_t x) {
+      while (group[x] != x) x = group[x] = group[group[x]];
+      return x;
+    };
+    for (std::uint32_t i = 0; i < faces.size(); ++i)
+      for (std::uint32_t j = i + 1; j < faces.size(); ++j) {
+        const Triangle &a = out.mesh.triangles[faces[i]], &b = out.mesh.triangles[faces[j]];
+        for (std::uint32_t x : a)
+          if (x != v && (b[0] == x || b[1] == x || b[2] == x)) {
+            std::uint32_t ra = find(i), rb = find(j);
+            if (ra != rb) group[std::max(ra, rb)] = std::min(ra, rb);
+          }
+      }
+    std::unordered_map<std::uint32_t, std::uint32_t> copy_of_group;
+    for (std::uint32_t i = 0; i < faces.size(); ++i) {
+      std::uint32_t r = find(i);
+      if (r == 0) continue;  // the first fan keeps v
+      auto [it, inserted] = copy_of_group.emplace(r, 0);
+      if (inserted) {
+        it->second = static_cast<std::uint32_t>(out.mesh.positions.size());
+        out.mesh.positions.push_back(out.mesh.positions[v]);
+        ++out.split_bowties;
+      }
+      for (std::uint32_t& x : out.mesh.triangles[faces[i]])
+        if (x == v) x = it->second;
+    }
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------- charts
+
+class Charts {
+ public:
+  explicit Charts(const SemiRegularMesh& mesh) : mesh_(mesh) {}
+
+  Vec2 local(const BaseParam& p) const {
+    return p.bary[0] * kCorner[0] + p.bary[1] * kCorner[1] + p.bary[2] * kCorner[2];
+  }
+  // Corner positions of base face g in the chart of base face f (g == f or
+  // adjacent), or nothing.
+  std::optional<std::array<Vec2, 3>> corners_in(std::uint32_t f, std::uint32_t g) const {
+    if (auto c = adjacent_corners(f, g)) return c;
+    // Two steps: across an edge of f to h, then across an edge of h to g
+    // (the first such h in edge order: deterministic). Around base vertices
+    // of valence < 6 this chart overlaps itself; it stays a consistent
+    // piecewise-affine chart for the tests made in it.
+    for (int k = 0; k < 3; ++k) {
+      std::uint32_t h = mesh_.neighbor(0, f, k);
+      if (h == kNoIndex || h == g) continue;
+      auto hf = adjacent_corners(f, h);
+      auto gh = adjacent_corners(h, g);
+      if (!hf || !gh || g == f) continue;
+      std::array<Vec2, 3> out{};
+      for (int i = 0; i < 3; ++i) {
+        // (*gh)[i] in h's reference chart -> barycentric in h -> f's chart.
+        Vec2 q = (*gh)[static_cast<std::size_t>(i)];
+        double w0 = orient(q, kCorner[1], kCorner[2]) / kRefArea2, w1 = orient(kCorner[0], q, kCorner[2]) / kRefArea2;
+        double w2 = 1.0 - w0 - w1;
+        out[static_cast<std::size_t>(i)] = w0 * (*hf)[0] + w1 * (*hf)[1] + w2 * (*hf)[2];
+      }
+      return out;
+    }
+    return std::nullopt;
+  }
+  std::optional<std::array<Vec2, 3>> adjacent_corners(std::uint32_t f, std::uint32_t g) const {
+    if (g == f) return std::array<Vec2, 3>{kCorner[0], kCorner[1], kCorner[2]};
+    for (int k = 0; k < 3; ++k) {
+      EdgeRef o = mesh_.opposite(0, {f, static_cast<std::uint8_t>(k)});
+      if (!o.valid() || o.face != g) continue;
+      std::array<Vec2, 3> c{};
+      c[o.k] = kCorner[next3(k)];
+      c[next3(o.k)] = kCorner[k];
+      c[next3(next3(o.k))] = kCorner[k] + kCorner[next3(k)] - kCorner[next3(next3(k))];
+      return c;
+    }
+    return std::nullopt;
+  }
+  std::optional<Vec2> in_chart(std::uint32_t f, const BaseParam& p) const {
+    auto c = corners_in(f, p.face);
+    if (!c) {
+      // A base vertex (or a point at one) is representable in every chart of
+      // its faces: it is that chart's corner.
+      for (int i = 0; i < 3; ++i)
+        if (p.bary[static_cast<std::size_t>(i)] > 1.0 - 1e-12) {
+          const std::uint32_t w = mesh_.corners(0, p.face)[i];
+          const Triangle& t = mesh_.corners(0, f);
+          for (int j = 0; j < 3; ++j)
+            if (t[j] == w) return kCorner[j];
+        }
+      return std::nullopt;
+    }
+    return p.bary[0] * (*c)[0] + p.bary[1] * (*c)[1] + p.bary[2] * (*c)[2];
+  }
+  // A chart point back to a parameter: in f, or in the neighbour across the
+  // edge it lies beyond (clamped to the nearest representable point).
+  BaseParam from_chart(std::uint32_t f, Vec2 q) const {
+    BaseParam best;
+    double best_min = -kInfinity;
+    auto consider = [&](std::uint32_t g, const std::array<Vec2, 3>& c) {
+      double area = orient(c[0], c[1], c[2]);
+      std::array<double, 3> w = {orient(q, c[1], c[2]) / area, orient(c[0], q, c[2]) / area,
+                                 orient(c[0], c[1], q) / area};
+      double m = std::min({w[0], w[1], w[2]});
+      if (m > best_min) {
+        best_min = m;
+        best = {g, w};
+      }
+    };
+    consider(f, {kCorner[0], kCorner[1], kCorner[2]});
+    if (best_min < 0)
+      for (int k = 0; k < 3; ++k) {
+        EdgeRef o = mesh_.opposite(0, {f, static_cast<std::uint8_t>(k)});
+        if (o.valid()) consider(o.face, *adjacent_corners(f, o.face));
+      }
+    for (double& x : best.bary) x = std::max(x, 0.0);
+    double s = best.bary[0] + best.bary[1] + best.bary[2];
+    for (double& x : best.bary) x /= s;
+    return best;
+  }
+
+ private:
+  const SemiRegularMesh& mesh_;
+};
+
+// ---------------------------------------------------------------- ray queries
+
+class RayCaster {
+ public:
+  explicit RayCaster(const TriangleMesh& mesh) {
+    device_ = rtcNewDevice("threads=1");
+    scene_ = rtcNewScene(device_);
+    RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                           3 * sizeof(float), mesh.positions.size()));
+    for (std::size_t i = 0; i < mesh.positions.size(); ++i)
+      for (int k = 0; k < 3; ++k) v[3 * i + static_cast<std::size_t>(k)] = static_cast<float>(mesh.positions[i][k]);
+    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                               3 * sizeof(unsigned), mesh.triangles.size()));
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+      for (int k = 0; k < 3; ++k) idx[3 * f + static_cast<std::size_t>(k)] = mesh.triangles[f][k];
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(scene_, geom);
+    rtcReleaseGeometry(geom);
+    rtcCommitScene(scene_);
+  }
+  ~RayCaster() {
+    rtcReleaseScene(scene_);
+    rtcReleaseDevice(device_);
+  }
+  RayCaster(const RayCaster&) = delete;
+  RayCaster& operator=(const RayCaster&) = delete;
+
+  struct Hit {
+    double t;
+    std::uint32_t face;
+  };
+  // Hits of the line origin + t·dir, |t| <= reach, both directions, up to
+  // `max_hits` per direction, nearest first in each.
+  void hits(Vec3d origin, Vec3d dir, double reach, int max_hits, std::vector<Hit>& out) const {
+    out.clear();
+    for (double sign : {1.0, -1.0}) {
+      float tnear = 0.0f;
+      for (int i = 0; i < max_hits; ++i) {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        RTCRayHit rh{};
+        rh.ray.org_x = static_cast<float>(origin.x);
+        rh.ray.org_y = static_cast<float>(origin.y);
+        rh.ray.org_z = static_cast<float>(origin.z);
+        rh.ray.dir_x = static_cast<float>(sign * dir.x);
+        rh.ray.dir_y = static_cast<float>(sign * dir.y);
+        rh.ray.dir_z = static_cast<float>(sign * dir.z);
+        rh.ray.tnear = tnear;
+        rh.ray.tfar = static_cast<float>(reach);
+        rh.ray.mask = 0xffffffffu;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(scene_, &context, &rh);
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
+        out.push_back({sign * static_cast<double>(rh.ray.tfar), rh.hit.primID});
+        tnear = std::nextafter(rh.ray.tfar, std::numeric_limits<float>::infinity()) * 1.0000001f;
+      }
+    }
+    std::sort(out.begin(), out.end(), [](const Hit& a, const Hit& b) { return std::abs(a.t) < std::abs(b.t); });
+  }
+
+ private:
+  RTCDevice device_;
+  RTCScene scene_;
+};
+
+// Exact intersection of a line with a triangle in double (the float hit only
+// chooses the triangle): returns barycentrics (1-u-v, u, v) and t.
+bool intersect_line(Vec3d o, Vec3d d, Vec3d a, Vec3d b, Vec3d c, double& t, std::array<double, 3>& w) {
+  Vec3d e1 = b - a, e2 = c - a, p = cross(d, e2);
+  double det = dot(e1, p);
+  if (det == 0) return false;
+  Vec3d s = o - a;
+  double u = dot(s, p) / det;
+  Vec3d q = cross(s, e1);
+  double v = dot(d, q) / det;
+  t = dot(e2, q) / det;
+  w = {1 - u - v, u, v};
+  return true;
+}
+
+// ---------------------------------------------------------------- the remesher
+
+class Remesher {
+ public:
+  Remesher(const TriangleMesh& input, const BaseDomain& domain, SemiRegularMesh& mesh, const RemeshOptions& options)
+      : in_(input), domain_(domain), mesh_(mesh), options_(options), charts_(mesh), rays_(input) {}
+
+  void run(std::vector<Vec3d>& positions, std::vector<char>& non_normal, RemeshStats& stats);
+
+ private:
+  // A leaf face waiting to be split: largest squared error first (the sum
+  // over its input vertices, each standing for about the same area, so the
+  // order follows the L2 error); `max_distance` is checked against the
+  // --max-error target.
+  struct Leaf {
+    double key;
+    double max_distance;
+    int level;
+    std::uint32_t face;
+    bool operator<(const Leaf& o) const { return key < o.key; }
+  };
+
+  std::uint32_t root(int level, std::uint32_t f) const {
+    for (; level > 0; --level) f = mesh_.parent(level, f);
+    return f;
+  }
+  std::optional<Vec2> vertex_in_chart(std::uint32_t base_face, std::uint32_t v) const {
+    return charts_.in_chart(base_face, vparam_[v]);
+  }
+  std::optional<Vec2> input_in_chart(std::uint32_t base_face, std::uint32_t input_vertex) const {
+    return charts_.in_chart(base_face, domain_.params[input_vertex]);
+  }
+  void place(std::uint32_t v);
+  Vec3d surface_at(std::uint32_t base_face, Vec2 q, BaseParam& param) const;
+  void distribute(int level, std::uint32_t f);
+  Leaf leaf(int level, std::uint32_t f) const;
+
+  const TriangleMesh& in_;
+  const BaseDomain& domain_;
+  SemiRegularMesh& mesh_;
+  const RemeshOptions& options_;
+  Charts charts_;
+  RayCaster rays_;
+  std::vector<Vec3d>* positions_ = nullptr;
+  std::vector<char>* non_normal_ = nullptr;
+  std::vector<BaseParam> vparam_;
+  std::vector<std::vector<std::uint32_t>> base_triangles_;  // base face -> input triangles with a vertex in it
+  // Input vertices assigned to each leaf face, per level.
+  std::vector<std::vector<std::vector<std::uint32_t>>> points_;
+  Stencil scratch_;
+  std::vector<RayCaster::Hit> hits_;
+
+ public:
+  // Diagnostics (NMC_REMESH_DEBUG=1 prints them).
+  std::size_t no_chart_ = 0, no_hit_ = 0, hit_outside_ = 0, hit_unmapped_ = 0, bad_children_ = 0;
+};
+
+// The surface point whose parameter is q (chart of base_face): the input
+// triangle whose chart image contains q, interpolated.
+Vec3d Remesher::surface_at(std::uint32_t base_face, Vec2 q, BaseParam& param) const {
+  double best = -kInfinity;
+  Vec3d point = (*positions_)[0];
+  auto scan = [&](std::uint32_t g) {
+    for (std::uint32_t tri : base_triangles_[g]) {
+      const Triangle& t = in_.triangles[tri];
+      std::optional<Vec2> a = input_in_chart(base_face, t[0]), b = input_in_chart(base_face, t[1]),
+                          c = input_in_chart(base_face, t[2]);
+      if (!a || !b || !c) continue;
+      double area = orient(*a, *b, *c);
+      if (!(std::abs(area) > 0)) continue;
+      std::array<double, 3> w = {orient(q, *b, *c) / area, orient(*a, q, *c) / area, orient(*a, *b, q) / area};
+      double m = std::min({w[0], w[1], w[2]});
+      if (m > best) {
+        best = m;
+        for (double& x : w) x = std::max(x, 0.0);
+        double s = w[0] + w[1] + w[2];
+        point = (w[0] * in_.positions[t[0]] + w[1] * in_.positions[t[1]] + w[2] * in_.positions[t[2]]) / s;
+      }
+    }
+  };
+  scan(base_face);
+  for (int k = 0; k < 3; ++k) {
+    std::uint32_t g = mesh_.neighbor(0, base_face, k);
+    if (g != kNoIndex && best < 0) scan(g);
+  }
+  param = charts_.from_chart(base_face, q);
+  return point;
+}
+
+// Position of a new odd vertex: pierce, or fall back to the parametric midpoint.
+void Remesher::place(std::uint32_t v) {
+  std::vector<Vec3d>& pos = *positions_;
+  const int level = mesh_.birth_level(v) - 1;
+  const EdgeRef e = mesh_.parent_edge(v);
+  const std::uint32_t base_face = root(level, e.face);
+  const Triangle& tf = mesh_.corners(level, e.face);
+  const std::uint32_t a = tf[e.k], b = tf[next3(e.k)], c = tf[next3(next3(e.k))];
+  const EdgeRef o = mesh_.opposite(level, e);
+  std::optional<Vec2> pa = vertex_in_chart(base_face, a), pb = vertex_in_chart(base_face, b),
+                      pc = vertex_in_chart(base_face, c), pd;
+  if (o.valid()) pd = vertex_in_chart(base_face, mesh_.corners(level, o.face)[next3(next3(o.k))]);
+  const bool chart_ok = pa && pb && pc && (!o.valid() || pd);
+  if (!chart_ok) ++no_chart_;
+  if (options_.pierce && chart_ok) {
+    const Vec3d s = butterfly_predict(mesh_, level, e, pos, scratch_);
+    const Frame frame = local_frame(mesh_, level, e, pos);
+    const double reach = 2.0 * norm(pos[b] - pos[a]);
+    rays_.hits(s, frame.n, reach, 4, hits_);
+    if (hits_.empty()) ++no_hit_;
+    // The four triangles of the split diamond must stay positively oriented
+    // in the chart, with a small margin: no fold-over.
+    const double margin = 1e-3 * std::abs(orient(*pa, *pb, *pc));
+    for (const RayCaster::Hit& h : hits_) {
+      const Triangle& t = in_.triangles[h.face];
+      double tt = 0;
+      std::array<double, 3> w{};
+      if (!intersect_line(s, frame.n, in_.positions[t[0]], in_.positions[t[1]], in_.positions[t[2]], tt, w)) continue;
+      for (double& x : w) x = std::clamp(x, 0.0, 1.0);
+      double sw = w[0] + w[1] + w[2];
+      std::optional<Vec2> q0 = input_in_chart(base_face, t[0]), q1 = input_in_chart(base_face, t[1]),
+                          q2 = input_in_chart(base_face, t[2]);
+      if (!q0 || !q1 || !q2) {
+        ++hit_unmapped_;
+        continue;
+      }
+      const Vec2 p = (1.0 / sw) * (w[0] * *q0 + w[1] * *q1 + w[2] * *q2);
+      bool ok = orient(*pa, p, *pc) > margin && orient(p, *pb, *pc) > margin;
+      if (o.valid()) ok = ok && orient(*pb, p, *pd) > margin && orient(p, *pa, *pd) > margin;
+      if (!ok) {
+        ++hit_outside_;
+        continue;
+      }
+      pos[v] = s + tt * frame.n;  // exactly on the line: zero tangential detail
+      vparam_[v] = charts_.from_chart(base_face, p);
+      (*non_normal_)[v] = 0;
+      return;
+    }
+  }
+  // Fallback: the surface point at the parametric midpoint of the edge.
+  (*non_normal_)[v] = 1;
+  if (pa && pb) {
+    pos[v] = surface_at(base_face, 0.5 * (*pa + *pb), vparam_[v]);
+  } else {
+    pos[v] = 0.5 * (pos[a] + pos[b]);
+    vparam_[v] = vparam_[a];
+  }
+}
+
+// Hands the input vertices of a split face to its children (by chart).
+void Remesher::distribute(int level, std::uint32_t f) {
+  std::vector<std::uint32_t> pts = std::move(points_[level][f]);
+  points_[level][f].clear();
+  const std::uint32_t child = mesh_.first_child(level, f);
+  if (points_.size() <= static_cast<std::size_t>(level) + 1) points_.resize(level + 2);
+  auto& next = points_[level + 1];
+  if (next.size() < mesh_.num_faces(level + 1)) next.resize(mesh_.num_faces(level + 1));
+  const std::uint32_t base_face = root(level, f);
+  std::array<std::array<Vec2, 3>, 4> tri{};
+  bool ok = true;
+  for (std::uint32_t j = 0; j < 4; ++j)
+    for (int k = 0; k < 3; ++k) {
+      auto q = vertex_in_chart(base_face, mesh_.corners(level + 1, child + j)[k]);
+      if (!q) {
+        ok = false;
+      } else tri[j][static_cast<std::size_t>(k)] = *q;
+    }
+  if (!ok) ++bad_children_;
+  for (std::uint32_t p : pts) {
+    std::uint32_t best_child = 3;
+    std::optional<Vec2> q = input_in_chart(base_face, p);
+    if (ok && q) {
+      double best = -kInfinity;
+      for (std::uint32_t j = 0; j < 4; ++j) {
+        double area = orient(tri[j][0], tri[j][1], tri[j][2]);
+        if (!(area > 0)) continue;
+        double m = std::min({orient(*q, tri[j][1], tri[j][2]), orient(tri[j][0], *q, tri[j][2]),
+                             orient(tri[j][0], tri[j][1], *q)}) / area;
+        if (m > best) {
+          best = m;
+          best_child = j;
+        }
+      }
+    }
+    next[child + best_child].push_back(p);
+  }
+}
+
+Remesher::Leaf Remesher::leaf(int level, std::uint32_t f) const {
+  Leaf out{0, 0, level, f};
+  if (static_cast<std::size_t>(level) >= points_.size() || f >= points_[level].size()) return out;
+  const Triangle& t = mesh_.corners(level, f);
+  const std::vector<Vec3d>& pos = *positions_;
+  double worst = 0, sum = 0;
+  for (std::uint32_t p : points_[level][f]) {
+    double d2 = detail::point_triangle_squared_distance(in_.positions[p], pos[t[0]], pos[t[1]], pos[t[2]]);
+    worst = std::max(worst, d2);
+    sum += d2;
+  }
+  out.key = sum;
+  out.max_distance = std::sqrt(worst);
+  return out;
+}
+
+void Remesher::run(std::vector<Vec3d>& positions, std::vector<char>& non_normal, RemeshStats& stats) {
+  positions_ = &positions;
+  non_normal_ = &non_normal;
+  const std::size_t nb = mesh_.num_base_vertices();
+  positions.assign(domain_.base.positions.begin(), domain_.base.positions.end());
+  non_normal.assign(nb, 0);
+  vparam_.resize(nb);
+  for (std::uint32_t v = 0; v < nb; ++v) vparam_[v] = domain_.params[domain_.base_to_input[v]];
+  base_triangles_.assign(mesh_.num_faces(0), {});
+  for (std::uint32_t tri = 0; tri < in_.triangles.size(); ++tri) {
+    std::uint32_t faces[3];
+    for (int k = 0; k < 3; ++k) faces[k] = domain_.params[in_.triangles[tri][k]].face;
+    for (int k = 0; k < 3; ++k)
+      if (k == 0 || (faces[k] != faces[0] && (k == 1 || faces[k] != faces[1]))) base_triangles_[faces[k]].push_back(tri);
+  }
+  points_.assign(1, std::vector<std::vector<std::uint32_t>>(mesh_.num_faces(0)));
+  for (std::uint32_t p = 0; p < in_.positions.size(); ++p) points_[0][domain_.params[p].face].push_back(p);
+
+  const double diag = referenced_bounding_box(in_).diagonal();
+  const double threshold = options_.max_error * diag;
+  const std::size_t budget = options_.max_vertices ? options_.max_vertices : in_.positions.size();
+  std::priority_queue<Leaf> queue;
+  for (std::uint32_t f = 0; f < mesh_.num_faces(0); ++f) queue.push(leaf(0, f));
+  std::vector<std::size_t> faces_before;
+  std::size_t next_report = budget / 10;
+  while (!queue.empty() && mesh_.num_vertices() < budget) {
+    const Leaf top = queue.top();
+    queue.pop();
+    if (top.max_distance <= threshold) continue;
+    if (top.level >= options_.levels || mesh_.is_split(top.level, top.face)) continue;
+    faces_before.assign(static_cast<std::size_t>(mesh_.num_levels()) + 1, 0);
+    for (int j = 0; j < mesh_.num_levels(); ++j) faces_before[static_cast<std::size_t>(j)] = mesh_.num_faces(j);
+    const std::size_t vertices_before = mesh_.num_vertices();
+    mesh_.split(top.level, top.face);
+    positions.resize(mesh_.num_vertices());
+    non_normal.resize(mesh_.num_vertices());
+    vparam_.resize(mesh_.num_vertices());
+    for (std::size_t v = vertices_before; v < mesh_.num_vertices(); ++v) place(static_cast<std::uint32_t>(v));
+    // Faces split by this step (the leaf and its closure) are the parents of
+    // the new child groups; hand their points down and queue the children.
+    for (int j = 1; j < mesh_.num_levels(); ++j) {
+      const std::size_t before = static_cast<std::size_t>(j) < faces_before.size() ? faces_before[static_cast<std::size_t>(j)] : 0;
+      for (std::size_t c = before; c < mesh_.num_faces(j); c += 4) {
+        const std::uint32_t parent = mesh_.parent(j, static_cast<std::uint32_t>(c));
+        distribute(j - 1, parent);
+        for (std::uint32_t k = 0; k < 4; ++k) {
+          const auto child = static_cast<std::uint32_t>(c) + k;
+          queue.push(leaf(j, child));
+        }
+      }
+    }
+    if (!options_.quiet && mesh_.num_vertices() >= next_report) {
+      std::fprintf(stderr, "nmc: remesh: refine %3.0f%% (%zu vertices, depth %d)\n",
+                   100.0 * static_cast<double>(mesh_.num_vertices()) / static_cast<double>(budget), mesh_.num_vertices(),
+                   mesh_.depth());
+      next_report += budget / 10;
+    }
+  }
+  stats.levels = mesh_.depth();
+}
+
+}  // namespace
+
+Status RemeshOptions::validate() const {
+  if (levels < 1 || levels > 12) return invalid_argument("remesh: levels " + std::to_string(levels) + " out of range [1, 12]");
+  if (!(max_error >= 0) || max_error > 1) return invalid_argument("remesh: max-error out of range [0, 1]");
+  return ok_status();
+}
+
+Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOptions& options) {
+  NMC_RETURN_IF_ERROR(options.validate());
+  try {
+    auto start = std::chrono::steady_clock::now();
+    NMC_ASSIGN_OR_RETURN(CleanMesh clean, clean_input(input));
+    SimplifyOptions simplify_options;
+    simplify_options.target_vertices = options.base_vertices;
+    if (!options.quiet) std::fprintf(stderr, "nmc: remesh: simplify %zu vertices\n", clean.mesh.positions.size());
+    NMC_ASSIGN_OR_RETURN(BaseDomain domain, simplify_to_base(clean.mesh, simplify_options));
+    RemeshResult result;
+    result.stats.seconds_simplify = elapsed(start);
+    result.stats.input_vertices = count_referenced_vertices(input);
+    result.stats.split_bowties = clean.split_bowties;
+    result.stats.base_vertices = domain.base.positions.size();
+    result.stats.base_faces = domain.base.triangles.size();
+    if (!options.quiet)
+      std::fprintf(stderr, "nmc: remesh: base mesh %zu vertices, %zu faces (%.2f s)\n", result.stats.base_vertices,
+                   result.stats.base_faces, result.stats.seconds_simplify);
+    start = std::chrono::steady_clock::now();
+    Result<SemiRegularMesh> hierarchy = SemiRegularMesh::from_base(domain.base);
+    if (!hierarchy.ok()) return internal_error("remesh: base mesh rejected: " + hierarchy.status().message());
+    SemiRegularMesh mesh = std::move(hierarchy).value();
+    std::vector<Vec3d> positions;
+    std::vector<char> non_normal;
+    {
+      Remesher remesher(clean.mesh, domain, mesh, options);
+      remesher.run(positions, non_normal, result.stats);
+      if (std::getenv("NMC_REMESH_DEBUG"))
+        std::fprintf(stderr, "remesh debug: no chart %zu, no hit %zu, hit unmapped %zu, hit outside %zu, bad children %zu\n",
+                     remesher.no_chart_, remesher.no_hit_, remesher.hit_unmapped_, remesher.hit_outside_,
+                     remesher.bad_children_);
+    }
+    const std::vector<std::uint32_t> old_to_new = mesh.canonicalize();
+    auto surface = std::make_shared<SemiRegularSurface>();
+    surface->positions = SemiRegularMesh::remap_positions(positions, old_to_new);
+    result.non_normal.assign(non_normal.size(), 0);
+    for (std::size_t v = 0; v < non_normal.size(); ++v) {
+      result.non_normal[old_to_new[v]] = non_normal[v];
+      result.stats.non_normal += non_normal[v] != 0;
+    }
+    surface->mesh = std::move(mesh);
+    surface->source_vertices = result.stats.input_vertices;
+    result.stats.vertices = surface->mesh.num_vertices();
+    result.stats.faces = surface->mesh.extract(surface->positions).triangles.size();
+    result.stats.seconds_refine = elapsed(start);
+    result.surface = std::move(surface);
+    return result;
+  } catch (const std::bad_alloc&) {
+    return resource_limit("remesh: out of memory");
+  }
+}
+
+}  // namespace nmc

@@ -1,0 +1,438 @@
+// Half-edge collapse simplification with MAPS parameter tracking (see
+// simplify.h for the method and the refusal rules).
+#include "remesh/simplify.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <queue>
+#include <string>
+#include <unordered_map>
+
+namespace nmc {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+inline int next3(int k) { return k == 2 ? 0 : k + 1; }
+inline int prev3(int k) { return k == 0 ? 2 : k - 1; }
+
+struct Vec2 {
+  double x = 0, y = 0;
+};
+inline double cross2(Vec2 a, Vec2 b, Vec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
+
+// Symmetric 4x4 quadric (Garland–Heckbert), upper triangle.
+struct Quadric {
+  std::array<double, 10> m{};
+  void add_plane(Vec3d n, double d, double w) {
+    const double p[4] = {n.x, n.y, n.z, d};
+    int k = 0;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i; j < 4; ++j) m[static_cast<std::size_t>(k++)] += w * p[i] * p[j];
+  }
+  double eval(Vec3d v) const {
+    const double p[4] = {v.x, v.y, v.z, 1.0};
+    double s = 0;
+    int k = 0;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i; j < 4; ++j) s += (i == j ? 1.0 : 2.0) * m[static_cast<std::size_t>(k++)] * p[i] * p[j];
+    return s;
+  }
+  Quadric& operator+=(const Quadric& o) {
+    for (std::size_t i = 0; i < 10; ++i) m[i] += o.m[i];
+    return *this;
+  }
+};
+
+// 4√3·area / Σ edge², 1 for an equilateral triangle, 0 when degenerate.
+double quality(Vec3d a, Vec3d b, Vec3d c) {
+  const double area2 = norm(cross(b - a, c - a));
+  const double s = squared_norm(b - a) + squared_norm(c - b) + squared_norm(a - c);
+  return s > 0 ? 2.0 * std::sqrt(3.0) * area2 / s : 0.0;
+}
+
+constexpr double kMinQuality = 0.05;   // refuse sliver faces
+constexpr double kMinNormalDot = 0.2;  // new face normal vs the one it replaces (cos ~78°)
+
+class Simplifier {
+ public:
+  Simplifier(const TriangleMesh& in, const SimplifyOptions& options) : in_(in), options_(options) {}
+
+  Status run(BaseDomain& out);
+
+ private:
+  struct Ring {
+    std::vector<std::uint32_t> faces;      // v's faces, counter-clockwise
+    std::vector<std::uint32_t> vertices;   // ring vertices (faces.size(), +1 when open)
+    bool closed = false;
+  };
+  struct Candidate {
+    double cost;
+    std::uint32_t v, u, version;
+    bool operator<(const Candidate& o) const { return cost > o.cost; }  // min-heap
+  };
+
+  bool ring_of(std::uint32_t v, Ring& ring) const;
+  bool try_collapse(std::uint32_t v, std::uint32_t u, const Ring& ring);
+  void push_best(std::uint32_t v);
+  std::size_t valence(std::uint32_t v) const { return vfaces_[v].size() + (boundary_[v] ? 1 : 0); }
+
+  const TriangleMesh& in_;
+  SimplifyOptions options_;
+  std::vector<Triangle> faces_;
+  std::vector<char> face_alive_;
+  std::vector<std::vector<std::uint32_t>> vfaces_;
+  std::vector<char> alive_, boundary_;
+  std::vector<Quadric> quadric_;
+  std::vector<std::vector<std::uint32_t>> face_points_;
+  std::vector<BaseParam> params_;
+  std::vector<std::uint32_t> version_;
+  std::priority_queue<Candidate> queue_;
+  std::size_t collapses_ = 0;
+};
+
+bool Simplifier::ring_of(std::uint32_t v, Ring& ring) const {
+  ring.faces.clear();
+  ring.vertices.clear();
+  const auto& incident = vfaces_[v];
+  if (incident.empty()) return false;
+  // For face (v, x, y) in counter-clockwise order the next face around v is
+  // the one whose x is this face's y.
+  std::unordered_map<std::uint32_t, std::uint32_t> by_next;
+  std::unordered_map<std::uint32_t, int> is_prev;
+  for (std::uint32_t f : incident) {
+    const Triangle& t = faces_[f];
+    int c = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
+    if (!by_next.emplace(t[next3(c)], f).second) return false;  // non-manifold fan
+    ++is_prev[t[prev3(c)]];
+  }
+  std::uint32_t start = incident[0];
+  std::size_t starts = 0;
+  for (std::uint32_t f : incident) {
+    const Triangle& t = faces_[f];
+    int c = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
+    if (!is_prev.count(t[next3(c)])) {
+      start = f;
+      ++starts;
+    }
+  }
+  if (starts > 1) return false;
+  ring.closed = starts == 0;
+  std::uint32_t f = start;
+  for (std::size_t i = 0; i < incident.size(); ++i) {
+    const Triangle& t = faces_[f];
+    int c = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
+    ring.faces.push_back(f);
+    ring.vertices.push_back(t[next3(c)]);
+    auto it = by_next.find(t[prev3(c)]);
+    if (i + 1 == incident.size()) {
+      if (!ring.closed) ring.vertices.push_back(t[prev3(c)]);
+      else if (it == by_next.end() || it->second != start) return false;
+      break;
+    }
+    if (it == by_next.end()) return false;
+    f = it->second;
+  }
+  return ring.faces.size() == incident.size();
+}
+
+bool Simplifier::try_collapse(std::uint32_t v, std::uint32_t u, const Ring& ring) {
+  const std::size_t k = ring.vertices.size();
+  std::size_t m = k;
+  for (std::size_t i = 0; i < k; ++i)
+    if (ring.vertices[i] == u) m = i;
+  if (m == k) return false;
+  // Boundary rules: a boundary vertex only slides along a boundary edge
+  // (u is then an end of the open ring); an interior edge between two
+  // boundary vertices would pinch the surface.
+  if (boundary_[v]) {
+    if (ring.closed || (m != 0 && m != k - 1)) return false;
+  } else if (boundary_[u]) {
+    // interior v onto a boundary u is fine (the ring of v is closed)
+  }
+  // Opposite vertices of the edge (v, u): the ring neighbours of u in v's ring.
+  std::vector<std::uint32_t> opposite;
+  if (ring.closed) {
+    opposite = {ring.vertices[(m + 1) % k], ring.vertices[(m + k - 1) % k]};
+  } else {
+    opposite = {m == 0 ? ring.vertices[1] : ring.vertices[k - 2]};
+  }
+  // Link condition: the common neighbours of u and v are exactly the opposite vertices.
+  Ring ring_u;
+  if (!ring_of(u, ring_u)) return false;
+  std::size_t common = 0;
+  for (std::uint32_t a : ring.vertices)
+    if (std::find(ring_u.vertices.begin(), ring_u.vertices.end(), a) != ring_u.vertices.end()) ++common;
+  if (common != opposite.size()) return false;
+  for (std::uint32_t o : opposite)
+    if (valence(o) - 1 < 3) return false;
+  if (valence(u) + valence(v) - (ring.closed ? 4 : 3) > static_cast<std::size_t>(options_.max_valence)) return false;
+  if (ring.closed && k < 4) return false;  // would leave a doubled triangle
+
+  // Conformal flattening of v's ring (z^a).
+  const Vec3d pv = in_.positions[v];
+  const std::size_t nf = ring.faces.size();
+  std::vector<double> angle(k, 0.0), radius(k);
+  double total = 0;
+  for (std::size_t i = 0; i < k; ++i) radius[i] = norm(in_.positions[ring.vertices[i]] - pv);
+  for (std::size_t i = 0; i < nf; ++i) {
+    Vec3d e0 = in_.positions[ring.vertices[i]] - pv, e1 = in_.positions[ring.vertices[(i + 1) % k]] - pv;
+    double a = std::atan2(norm(cross(e0, e1)), dot(e0, e1));
+    if (!(a > 1e-12)) return false;  // degenerate corner
+    if (i + 1 < k) angle[i + 1] = angle[i] + a;
+    total += a;
+  }
+  for (double r : radius)
+    if (!(r > 0)) return false;
+  const double power = (ring.closed ? 2.0 * std::numbers::pi : std::numbers::pi) / total;
+  std::vector<Vec2> mu(k);
+  for (std::size_t i = 0; i < k; ++i) {
+    double r = std::pow(radius[i] / radius[m], power);  // scale-free: u at distance 1
+    mu[i] = {r * std::cos(power * angle[i]), r * std::sin(power * angle[i])};
+  }
+  auto chart = [&](std::uint32_t w) -> Vec2 {
+    if (w == v) return {0, 0};
+    for (std::size_t i = 0; i < k; ++i)
+      if (ring.vertices[i] == w) return mu[i];
+    return {kNaN, kNaN};
+  };
+  // The new faces: v's faces without u, v replaced by u. Check them in the
+  // chart (no fold) and in 3D (no flip, no sliver).
+  struct NewFace {
+    std::uint32_t f;
+    Triangle t;
+  };
+  std::vector<NewFace> new_faces;
+  for (std::uint32_t f : ring.faces) {
+    Triangle t = faces_[f];
+    if (t[0] == u || t[1] == u || t[2] == u) continue;
+    Triangle nt = t;
+    for (auto& w : nt)
+      if (w == v) w = u;
+    Vec2 a = chart(nt[0]), b = chart(nt[1]), c = chart(nt[2]);
+    if (!(cross2(a, b, c) > 1e-12)) return false;
+    const Vec3d &p0 = in_.positions[nt[0]], &p1 = in_.positions[nt[1]], &p2 = in_.positions[nt[2]];
+    Vec3d n_new = cross(p1 - p0, p2 - p0);
+    Vec3d n_old = cross(in_.positions[t[1]] - in_.positions[t[0]], in_.positions[t[2]] - in_.positions[t[0]]);
+    double ln = norm(n_new), lo = norm(n_old);
+    if (!(ln > 0) || !(lo > 0) || dot(n_new, n_old) < kMinNormalDot * ln * lo) return false;
+    if (quality(p0, p1, p2) < kMinQuality) return false;
+    new_faces.push_back({f, nt});
+  }
+  // Relocate every parameterized point of the star (and v) into the fan.
+  struct Moved {
+    std::uint32_t point;
+    Vec2 p;
+  };
+  std::vector<Moved> moved;
+  moved.push_back({v, {0, 0}});
+  for (std::uint32_t f : ring.faces) {
+    const Triangle& t = faces_[f];
+    Vec2 c0 = chart(t[0]), c1 = chart(t[1]), c2 = chart(t[2]);
+    for (std::uint32_t p : face_points_[f]) {
+      const auto& b = params_[p].bary;
+      moved.push_back({p, {b[0] * c0.x + b[1] * c1.x + b[2] * c2.x, b[0] * c0.y + b[1] * c1.y + b[2] * c2.y}});
+    }
+  }
+  std::vector<BaseParam> located(moved.size());
+  for (std::size_t i = 0; i < moved.size(); ++i) {
+    double best = -kInfinity;
+    for (const NewFace& nf_ : new_faces) {
+      Vec2 a = chart(nf_.t[0]), b = chart(nf_.t[1]), c = chart(nf_.t[2]);
+      const double area = cross2(a, b, c);
+      std::array<double, 3> w = {cross2(moved[i].p, b, c) / area, cross2(a, moved[i].p, c) / area,
+                                 cross2(a, b, moved[i].p) / area};
+      double worst = std::min({w[0], w[1], w[2]});
+      if (worst > best) {
+        best = worst;
+        located[i] = {nf_.f, w};
+      }
+    }
+    // Outside the fan (beyond round-off): refusing the collapse keeps every
+    // relocated point inside, with no clamping that could flip a triangle.
+    if (!(best > -1e-12)) return false;
+    auto& w = located[i].bary;
+    for (double& x : w) x = std::max(x, 0.0);
+    double s = w[0] + w[1] + w[2];
+    for (double& x : w) x /= s;
+  }
+
+  // Commit.
+  for (std::uint32_t f : ring.faces) {
+    Triangle& t = faces_[f];
+    const bool removed = t[0] == u || t[1] == u || t[2] == u;
+    face_points_[f].clear();
+    if (removed) {
+      face_alive_[f] = 0;
+      for (std::uint32_t w : t) {
+        if (w == v) continue;
+        auto& list = vfaces_[w];
+        list.erase(std::remove(list.begin(), list.end(), f), list.end());
+      }
+    } else {
+      for (auto& w : t)
+        if (w == v) w = u;
+      vfaces_[u].push_back(f);
+    }
+  }
+  for (const NewFace& nf_ : new_faces) faces_[nf_.f] = nf_.t;
+  vfaces_[v].clear();
+  alive_[v] = 0;
+  quadric_[u] += quadric_[v];
+  for (std::size_t i = 0; i < moved.size(); ++i) {
+    params_[moved[i].point] = located[i];
+    face_points_[located[i].face].push_back(moved[i].point);
+  }
+  ++collapses_;
+  // Neighbourhoods changed: u, v's ring and u's ring get new candidates.
+  std::vector<std::uint32_t> touched = ring.vertices;
+  touched.insert(touched.end(), ring_u.vertices.begin(), ring_u.vertices.end());
+  for (std::uint32_t w : touched) {
+    if (!alive_[w]) continue;
+    ++version_[w];
+    push_best(w);
+  }
+  return true;
+}
+
+void Simplifier::push_best(std::uint32_t v) {
+  Ring ring;
+  if (!ring_of(v, ring)) return;
+  double best = kInfinity;
+  std::uint32_t best_u = 0;
+  for (std::size_t i = 0; i < ring.vertices.size(); ++i) {
+    std::uint32_t u = ring.vertices[i];
+    if (boundary_[v] && (ring.closed || (i != 0 && i + 1 != ring.vertices.size()))) continue;
+    Quadric q = quadric_[v];
+    q += quadric_[u];
+    double cost = q.eval(in_.positions[u]);
+    if (cost < best) {
+      best = cost;
+      best_u = u;
+    }
+  }
+  if (best < kInfinity) queue_.push({std::max(best, 0.0), v, best_u, version_[v]});
+}
+
+Status Simplifier::run(BaseDomain& out) {
+  const std::size_t nv = in_.positions.size(), nf = in_.triangles.size();
+  faces_ = in_.triangles;
+  face_alive_.assign(nf, 1);
+  vfaces_.assign(nv, {});
+  alive_.assign(nv, 1);
+  boundary_.assign(nv, 0);
+  quadric_.assign(nv, {});
+  face_points_.assign(nf, {});
+  params_.assign(nv, {});
+  version_.assign(nv, 0);
+  std::unordered_map<std::uint64_t, int> edge_use;
+  for (std::uint32_t f = 0; f < nf; ++f) {
+    const Triangle& t = faces_[f];
+    for (int c = 0; c < 3; ++c) {
+      vfaces_[t[c]].push_back(f);
+      std::uint32_t a = std::min(t[c], t[next3(c)]), b = std::max(t[c], t[next3(c)]);
+      ++edge_use[std::uint64_t{a} << 32 | b];
+    }
+    Vec3d n = cross(in_.positions[t[1]] - in_.positions[t[0]], in_.positions[t[2]] - in_.positions[t[0]]);
+    double area2 = norm(n);
+    if (area2 > 0) {
+      n = n / area2;
+      for (std::uint32_t w : t) quadric_[w].add_plane(n, -dot(n, in_.positions[t[0]]), 0.5 * area2);
+    }
+  }
+  // Boundary edges: a plane through the edge, perpendicular to its face,
+  // heavily weighted, keeps the boundary in place.
+  for (std::uint32_t f = 0; f < nf; ++f) {
+    const Triangle& t = faces_[f];
+    for (int c = 0; c < 3; ++c) {
+      std::uint32_t a = std::min(t[c], t[next3(c)]), b = std::max(t[c], t[next3(c)]);
+      if (edge_use[std::uint64_t{a} << 32 | b] != 1) continue;
+      boundary_[t[c]] = boundary_[t[next3(c)]] = 1;
+      Vec3d e = in_.positions[t[next3(c)]] - in_.positions[t[c]];
+      Vec3d n = cross(in_.positions[t[1]] - in_.positions[t[0]], in_.positions[t[2]] - in_.positions[t[0]]);
+      Vec3d side = cross(e, n);
+      double l = norm(side);
+      if (!(l > 0)) continue;
+      side = side / l;
+      const double w = 10.0 * squared_norm(e);
+      quadric_[t[c]].add_plane(side, -dot(side, in_.positions[t[c]]), w);
+      quadric_[t[next3(c)]].add_plane(side, -dot(side, in_.positions[t[c]]), w);
+    }
+  }
+  std::size_t target = options_.target_vertices;
+  if (target == 0) target = std::max<std::size_t>(4, static_cast<std::size_t>(0.5 * std::sqrt(static_cast<double>(nv))));
+  for (std::uint32_t v = 0; v < nv; ++v) push_best(v);
+  std::size_t alive_count = nv;
+  Ring ring;
+  while (alive_count > target && !queue_.empty()) {
+    Candidate c = queue_.top();
+    queue_.pop();
+    if (!alive_[c.v] || c.version != version_[c.v]) continue;
+    if (!ring_of(c.v, ring)) continue;
+    bool done = alive_[c.u] && try_collapse(c.v, c.u, ring);
+    if (!done) {
+      // Try the other neighbours, cheapest first.
+      std::vector<std::pair<double, std::uint32_t>> others;
+      for (std::uint32_t u : ring.vertices) {
+        if (u == c.u) continue;
+        Quadric q = quadric_[c.v];
+        q += quadric_[u];
+        others.push_back({q.eval(in_.positions[u]), u});
+      }
+      std::sort(others.begin(), others.end());
+      for (const auto& [cost, u] : others)
+        if (try_collapse(c.v, u, ring)) {
+          done = true;
+          break;
+        }
+    }
+    if (done) --alive_count;
+    // else: v is stuck until its neighbourhood changes (its version moves).
+  }
+
+  // Compact the base mesh; parameters of the base vertices are corners.
+  std::vector<std::uint32_t> vertex_index(nv, 0xffffffffu), face_index(nf, 0xffffffffu);
+  for (std::uint32_t v = 0; v < nv; ++v)
+    if (alive_[v]) {
+      vertex_index[v] = static_cast<std::uint32_t>(out.base.positions.size());
+      out.base.positions.push_back(in_.positions[v]);
+      out.base_to_input.push_back(v);
+    }
+  for (std::uint32_t f = 0; f < nf; ++f)
+    if (face_alive_[f]) {
+      face_index[f] = static_cast<std::uint32_t>(out.base.triangles.size());
+      const Triangle& t = faces_[f];
+      out.base.triangles.push_back({vertex_index[t[0]], vertex_index[t[1]], vertex_index[t[2]]});
+    }
+  out.params.resize(nv);
+  for (std::uint32_t v = 0; v < nv; ++v) {
+    if (alive_[v]) {
+      std::uint32_t f = vfaces_[v].front();
+      const Triangle& t = faces_[f];
+      BaseParam p;
+      p.face = face_index[f];
+      p.bary = {t[0] == v ? 1.0 : 0.0, t[1] == v ? 1.0 : 0.0, t[2] == v ? 1.0 : 0.0};
+      out.params[v] = p;
+    } else {
+      out.params[v] = {face_index[params_[v].face], params_[v].bary};
+      if (out.params[v].face == 0xffffffffu) return internal_error("simplify: a point lost its face");
+    }
+  }
+  out.collapses = collapses_;
+  return ok_status();
+}
+
+}  // namespace
+
+Result<BaseDomain> simplify_to_base(const TriangleMesh& input, const SimplifyOptions& options) {
+  if (input.triangles.empty()) return invalid_mesh("simplify: the mesh has no face");
+  BaseDomain out;
+  Simplifier simplifier(input, options);
+  NMC_RETURN_IF_ERROR(simplifier.run(out));
+  return out;
+}
+
+}  // namespace nmc

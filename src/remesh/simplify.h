@@ -1,0 +1,52 @@
+// Base domain by half-edge collapses, with a MAPS-style parameterization of
+// every input vertex over the base mesh maintained through the collapses.
+//
+// This work is based on: Garland, Heckbert, "Surface Simplification Using
+// Quadric Error Metrics" (1997); Lee, Sweldens, Schröder, Cowsar, Dobkin,
+// "MAPS: Multiresolution Adaptive Parameterization of Surfaces" (1998).
+//
+// A collapse moves vertex v onto its neighbour u (half-edge: u keeps its
+// position, so base vertices are input vertices on the surface). Before it,
+// v's 1-ring is flattened conformally (z^a: radii raised to the power a and
+// angles scaled by a = 2π/θ_total, or π/θ_total on the boundary); the ring
+// is retriangulated as the fan from u; every input vertex parameterized in
+// the old star (v included, at the origin) is relocated into the fan and
+// gets new barycentric coordinates. A collapse is refused when it would
+// change the topology (link condition), move the boundary, push a valence
+// out of [3, kMaxValence], flip or sliver a face in 3D, or fold the fan in
+// the flattened chart (so the parameterization stays bijective).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "nmc/mesh.h"
+#include "nmc/status.h"
+
+namespace nmc {
+
+// An input vertex's place on the base: a base face and barycentric
+// coordinates (>= 0, summing to 1) with respect to that face's corners.
+struct BaseParam {
+  std::uint32_t face = 0;
+  std::array<double, 3> bary{1, 0, 0};
+};
+
+struct SimplifyOptions {
+  std::size_t target_vertices = 0;  // 0: automatic (about sqrt(V)/2, at least what the topology needs)
+  int max_valence = 12;
+};
+
+struct BaseDomain {
+  TriangleMesh base;                         // positions are input positions
+  std::vector<std::uint32_t> base_to_input;  // base vertex -> input vertex
+  std::vector<BaseParam> params;             // per input vertex
+  std::size_t collapses = 0;
+};
+
+// The input must be a clean oriented manifold (every vertex referenced, no
+// repeated-index face). InvalidMesh otherwise.
+Result<BaseDomain> simplify_to_base(const TriangleMesh& input, const SimplifyOptions& options);
+
+}  // namespace nmc

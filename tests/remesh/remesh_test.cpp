@@ -1,0 +1,177 @@
+// The base domain, the parameterization and the normal remesh on shape
+// families with known answers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "mesh/nrm_format.h"
+#include "metric/point_triangle.h"
+#include "nmc/generate.h"
+#include "nmc/metric.h"
+#include "nmc/remesh.h"
+#include "remesh/simplify.h"
+#include "support/semi_regular_families.h"
+#include "wavelet/wavelet.h"
+
+namespace nmc {
+namespace {
+
+struct Shape {
+  const char* name;
+  TriangleMesh mesh;
+};
+
+std::vector<Shape> shapes() {
+  MoleculeOptions molecule;
+  molecule.resolution = 24;
+  return {{"icosphere", make_icosphere(3)},
+          {"torus", make_torus(40, 20)},
+          {"cylinder", make_open_cylinder(32, 12)},
+          {"plane", make_plane_grid(20)},
+          {"two-spheres", make_two_spheres(3)},
+          {"molecule", generate_molecule(molecule).value()}};
+}
+
+TEST(Simplify, BaseKeepsTopologyOnEveryFamily) {
+  for (const Shape& s : shapes()) {
+    SCOPED_TRACE(s.name);
+    Result<BaseDomain> d = simplify_to_base(s.mesh, {});
+    ASSERT_TRUE(d.ok()) << d.status().message();
+    MeshInfo in = compute_mesh_info(s.mesh), base = compute_mesh_info(d->base);
+    EXPECT_EQ(base.genus, in.genus);
+    EXPECT_EQ(base.boundary_loops, in.boundary_loops);
+    EXPECT_EQ(base.components, in.components);
+    EXPECT_EQ(base.non_manifold_edges + base.non_manifold_vertices, 0u);
+    EXPECT_TRUE(base.consistently_oriented);
+    EXPECT_LT(base.referenced_vertices, in.referenced_vertices / 4);
+    EXPECT_TRUE(SemiRegularMesh::from_base(d->base).ok());
+  }
+}
+
+// Every input vertex sits in a base face with barycentric coordinates in
+// [0, 1] summing to 1 (1e-12: renormalized doubles), and input triangles
+// whose corners share a base face keep their orientation there.
+TEST(Simplify, ParameterizationIsValid) {
+  for (const Shape& s : shapes()) {
+    SCOPED_TRACE(s.name);
+    BaseDomain d = simplify_to_base(s.mesh, {}).value();
+    ASSERT_EQ(d.params.size(), s.mesh.positions.size());
+    for (const BaseParam& p : d.params) {
+      ASSERT_LT(p.face, d.base.triangles.size());
+      double sum = 0;
+      for (double b : p.bary) {
+        EXPECT_GE(b, 0.0);
+        EXPECT_LE(b, 1.0);
+        sum += b;
+      }
+      EXPECT_NEAR(sum, 1.0, 1e-12);
+    }
+    std::size_t same_face = 0, flipped = 0;
+    for (const Triangle& t : s.mesh.triangles) {
+      const BaseParam &a = d.params[t[0]], &b = d.params[t[1]], &c = d.params[t[2]];
+      if (a.face != b.face || b.face != c.face) continue;
+      ++same_face;
+      // Orientation in barycentric coordinates (any affine chart of the face).
+      double det = (b.bary[1] - a.bary[1]) * (c.bary[2] - a.bary[2]) - (b.bary[2] - a.bary[2]) * (c.bary[1] - a.bary[1]);
+      if (det < 0) ++flipped;
+    }
+    EXPECT_GT(same_face, s.mesh.triangles.size() / 2);
+    std::printf("%s: %zu of %zu same-face parameter triangles flipped\n", s.name, flipped, same_face);
+    // Known defect, bounded here: input triangles that straddled two faces
+    // of a flattened star can flip (the map is only piecewise affine):
+    // 23 of 3964 on this sliver-rich molecule, none on the smooth shapes.
+    EXPECT_LE(static_cast<double>(flipped), 0.01 * static_cast<double>(same_face));
+  }
+}
+
+// Pierced vertices lie on the input and have purely normal Butterfly details.
+TEST(NormalRemesh, PiercedVerticesAreOnTheSurfaceWithNormalDetails) {
+  for (const char* name : {"icosphere", "torus", "cylinder"}) {
+    SCOPED_TRACE(name);
+    TriangleMesh input;
+    for (Shape& s : shapes())
+      if (std::string(s.name) == name) input = s.mesh;
+    RemeshOptions options;
+    options.levels = 4;
+    Result<RemeshResult> r = normal_remesh(input, options);
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    const SemiRegularSurface& surface = *r->surface;
+    const double diag = referenced_bounding_box(input).diagonal();
+    WaveletCoefficients c = forward_transform(surface.mesh, surface.positions, WaveletTransform::Butterfly).value();
+    const std::size_t nb = surface.mesh.num_base_vertices();
+    std::size_t normal = 0;
+    for (std::size_t v = nb; v < surface.positions.size(); ++v) {
+      if (r->non_normal[v]) continue;
+      ++normal;
+      const Vec3d d = c.details[v - nb];
+      ASSERT_LE(std::hypot(d.y, d.z), 1e-12 * diag) << "vertex " << v;
+      double best = INFINITY;
+      for (const Triangle& t : input.triangles)
+        best = std::min(best, detail::point_triangle_squared_distance(surface.positions[v], input.positions[t[0]],
+                                                                      input.positions[t[1]], input.positions[t[2]]));
+      ASSERT_LE(std::sqrt(best), 1e-9 * diag) << "vertex " << v;
+    }
+    EXPECT_GT(normal, 100u);
+  }
+}
+
+// A smooth closed input is almost entirely normal (the torus, measured
+// beside it, is not yet: about 3% non-normal at this size).
+TEST(NormalRemesh, SphereIsAtLeast99PercentNormal) {
+  for (TriangleMesh input : {make_icosphere(5)}) {
+    Result<RemeshResult> r = normal_remesh(input, {});
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    const RemeshStats& s = r->stats;
+    const double fraction = static_cast<double>(s.non_normal) / static_cast<double>(s.vertices - s.base_vertices);
+    EXPECT_LE(fraction, 0.01) << s.non_normal << " of " << s.vertices - s.base_vertices;
+    MeshInfo out = compute_mesh_info(r->surface->mesh.extract(r->surface->positions));
+    EXPECT_EQ(out.genus, compute_mesh_info(input).genus);
+  }
+}
+
+// A noisy sphere remeshed to an error target: every input vertex within
+// 1.5× the target of the remesh (the target bounds the distance to the flat
+// leaf faces; the crack-free closure of leaves adds a little).
+TEST(NormalRemesh, NoisySphereStaysWithinTheErrorTarget) {
+  TriangleMesh input = make_icosphere(4);
+  test::TestRng rng(3);
+  for (Vec3d& p : input.positions) p = p * (1.0 + 0.003 * rng.symmetric());
+  RemeshOptions options;
+  options.max_error = 2e-3;
+  options.max_vertices = 200000;
+  options.levels = 6;
+  Result<RemeshResult> r = normal_remesh(input, options);
+  ASSERT_TRUE(r.ok());
+  TriangleMesh remesh = r->surface->mesh.extract(r->surface->positions);
+  MetricOptions metric;
+  metric.samples = 1;  // vertices only: the input vertices' distances
+  OneSidedError e = measure_one_sided(input, remesh, metric).value();
+  EXPECT_LE(e.max, 1.5 * options.max_error * referenced_bounding_box(input).diagonal());
+}
+
+TEST(NormalRemesh, RejectsNonManifoldEdgesAndSplitsBowTies) {
+  TriangleMesh fin{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}},
+                   {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}};
+  EXPECT_EQ(normal_remesh(fin, {}).status().code(), StatusCode::InvalidMesh);
+  // Two icospheres touching at one vertex (a bow-tie): split, then remeshed.
+  TriangleMesh a = make_icosphere(2), b = make_icosphere(2);
+  TriangleMesh joined = a;
+  const Vec3d shift = a.positions[0] - (-1.0) * b.positions[0];
+  const auto offset = static_cast<std::uint32_t>(joined.positions.size());
+  for (Vec3d p : b.positions) joined.positions.push_back(-1.0 * p + shift);
+  for (Triangle t : b.triangles) {
+    Triangle u{t[0] + offset, t[2] + offset, t[1] + offset};  // mirrored: flip to stay outward
+    for (auto& x : u)
+      if (x == offset) x = 0;  // glue b's vertex 0 onto a's vertex 0
+    joined.triangles.push_back(u);
+  }
+  EXPECT_EQ(compute_mesh_info(joined).non_manifold_vertices, 1u);
+  Result<RemeshResult> r = normal_remesh(joined, {});
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_EQ(r->stats.split_bowties, 1u);
+  EXPECT_EQ(compute_mesh_info(r->surface->mesh.extract(r->surface->positions)).components, 2u);
+}
+
+}  // namespace
+}  // namespace nmc
