@@ -31,9 +31,21 @@ nmc_add_library(nmc_metric SOURCES ${NMC_METRIC_SOURCES} DEPS nmc_mesh Threads::
 nmc_add_library(nmc_wavelet SOURCES ${NMC_WAVELET_SOURCES} DEPS nmc_mesh)
 file(GLOB NMC_REMESH_SOURCES CONFIGURE_DEPENDS remesh/*.cpp)
 nmc_add_library(nmc_wavelet_forward SOURCES ${NMC_WAVELET_FORWARD_SOURCES} DEPS nmc_wavelet PRIVATE_DEPS Eigen3::Eigen)
+# The coder: the decoder side (range decoder, connectivity and zerotree
+# decoders, container reader, reconstruction, decode()/inspect()) links only
+# nmc_wavelet (inverse) and nmc_mesh; the encoder side adds the forward
+# transform.
+set(NMC_CODING_DECODER_SOURCES coding/arith_shared.cpp coding/codec_decode.cpp coding/connectivity_decoder.cpp
+  coding/connectivity_shared.cpp coding/container_reader.cpp coding/edge_tree.cpp coding/reconstruct.cpp
+  coding/zerotree_decoder.cpp)
+set(NMC_CODING_ENCODER_SOURCES coding/arith_encoder.cpp coding/codec_encode.cpp coding/connectivity_encoder.cpp
+  coding/container_writer.cpp coding/zerotree_encoder.cpp)
+nmc_add_library(nmc_coding_decoder SOURCES ${NMC_CODING_DECODER_SOURCES} DEPS nmc_wavelet)
+nmc_add_library(nmc_coding_encoder SOURCES ${NMC_CODING_ENCODER_SOURCES} DEPS nmc_coding_decoder nmc_wavelet_forward)
 nmc_add_library(nmc_remesh SOURCES ${NMC_REMESH_SOURCES} DEPS nmc_wavelet nmc_metric PRIVATE_DEPS embree)
 
 add_library(nmc INTERFACE)
 add_library(nmc::nmc ALIAS nmc)
-target_link_libraries(nmc INTERFACE nmc_core nmc_io nmc_mesh nmc_metric nmc_wavelet nmc_wavelet_forward nmc_remesh)
+target_link_libraries(nmc INTERFACE nmc_core nmc_io nmc_mesh nmc_metric nmc_wavelet nmc_wavelet_forward nmc_remesh
+  nmc_coding_decoder nmc_coding_encoder)
 install(TARGETS nmc EXPORT nmcTargets)

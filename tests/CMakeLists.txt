@@ -14,7 +14,7 @@ target_compile_definitions(nmc_test_support PUBLIC
   NMC_CLI_PATH="$<TARGET_FILE:nmc_cli>")
 nmc_set_warnings(nmc_test_support)
 
-foreach(module core io mesh metric wavelet remesh cli)
+foreach(module core io mesh metric wavelet remesh coding cli)
   file(GLOB sources CONFIGURE_DEPENDS ${module}/*_test.cpp)
   if(sources)
     add_executable(${module}_test ${sources})

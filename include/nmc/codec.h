@@ -1,0 +1,120 @@
+// nmc/codec.h — the progressive .nmc codec: encode a semi-regular
+// (normal) mesh, decode any prefix of the stream.
+//
+// This work is based on: Khodakovsky, Guskov, "Compression of Normal Meshes"
+// (2003); Khodakovsky, Schröder, Sweldens, "Progressive Geometry
+// Compression" (2000); Said, Pearlman, SPIHT (1996). Bitstream: docs/FORMAT.md §2.
+//
+// A stream is a header, the base connectivity and an embedded payload
+// (base positions and wavelet details bitplane by bitplane, arithmetic
+// coded). The header and base must be complete; the payload may be cut at
+// any byte and still decodes, to a coarser mesh.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "nmc/mesh.h"
+#include "nmc/status.h"
+
+namespace nmc {
+
+struct SemiRegularSurface;  // mesh/nrm_format.h
+
+enum class CodecTransform : std::uint8_t { Butterfly = 0, Loop = 1 };
+
+struct EncodeOptions {
+  CodecTransform transform = CodecTransform::Butterfly;
+  // Bits per base coordinate; the finest step is bbox_size_max / 2^bits, the
+  // same step at every zerotree plane 0 (before level weighting).
+  int quantization_bits = 20;  // [4, 24]
+  // Code details of edge level j as c · 2^-j (L2 ordering of the bitplanes).
+  bool level_weighting = true;
+  // Cut the stream to at most this many bytes (0: no limit). InvalidArgument
+  // when the header and base alone are larger.
+  std::uint64_t max_bytes = 0;
+  Status validate() const;
+};
+
+// Sizes of the parts of a stream; the payload parts are the ideal code
+// lengths (sum of -log2 p of their symbols), which add up to the payload
+// size within a few bytes.
+struct StreamParts {
+  std::uint64_t header_bytes = 0;
+  std::uint64_t base_connectivity_bytes = 0;
+  std::uint64_t payload_bytes = 0;
+  double base_positions_bytes = 0;
+  double component_bytes[3] = {0, 0, 0};  // normal, tangent 1, tangent 2
+};
+
+struct EncodedStream {
+  std::vector<std::uint8_t> bytes;
+  StreamParts parts;
+  std::uint64_t source_vertices = 0;      // from the surface (0: unknown)
+  std::uint64_t hierarchy_vertices = 0;
+  std::uint64_t base_vertices = 0;
+  std::uint64_t base_faces = 0;
+  int levels = 0;
+  std::uint64_t coefficients = 0;         // odd vertices (wavelet details) coded
+};
+
+// Encodes a canonical semi-regular surface. InvalidArgument for bad options,
+// InvalidMesh if the surface is inconsistent, ResourceLimit beyond limits.
+Result<EncodedStream> encode(const SemiRegularSurface& surface, const EncodeOptions& options);
+// The same from the bytes of a .nrm file.
+Result<EncodedStream> encode_nrm(std::span<const std::uint8_t> nrm_bytes, const EncodeOptions& options);
+
+struct DecodeOptions {
+  // Use only the first max_bytes bytes of the stream (0: all).
+  std::uint64_t max_bytes = 0;
+  // Keep splitting leaf faces with zero details while the Butterfly offset
+  // of an edge exceeds flatness · (bbox diagonal); 0 disables.
+  double flatness = 1e-3;
+  // No face finer than this level (-1: the stream's depth).
+  int max_level = -1;
+  // The decoded hierarchy may not exceed this many faces (all levels).
+  std::uint64_t max_faces = std::uint64_t{1} << 25;
+  Status validate() const;
+};
+
+struct DecodedMesh {
+  TriangleMesh mesh;
+  std::uint64_t bytes_used = 0;   // header + base + payload bytes the decoded symbols rely on
+  std::uint64_t bytes_total = 0;  // the stream's declared size
+  bool truncated = false;         // fewer payload bytes than declared (or the encoder cut it)
+  int planes_completed = 0;       // complete bitplane rounds
+};
+
+// Decodes a stream, or its prefix. Safe to call on untrusted input: every
+// count is checked against limits and the bytes left before allocating.
+// CorruptStream when the header or base section is truncated or
+// inconsistent (including trailing bytes after the declared end),
+// UnsupportedVersion for another major version, ParseError when the bytes
+// are not a .nmc stream, ResourceLimit beyond options.max_faces.
+Result<DecodedMesh> decode(std::span<const std::uint8_t> bytes, const DecodeOptions& options);
+
+struct StreamInfo {
+  int version_major = 0, version_minor = 0;
+  CodecTransform transform = CodecTransform::Butterfly;
+  int levels = 0;
+  int quantization_bits = 0;
+  bool level_weighting = false;
+  bool encoder_cut = false;
+  int top_plane = -1;
+  Vec3d bbox_min, bbox_size;
+  std::uint64_t source_vertices = 0, hierarchy_vertices = 0, base_vertices = 0, base_faces = 0;
+  std::uint64_t node_budget = 0;
+  std::uint64_t bytes_total = 0, bytes_present = 0;
+  StreamParts parts;
+};
+
+// The header and the bytes per part (decodes the payload, without
+// reconstruction). Safe on untrusted input.
+Result<StreamInfo> inspect(std::span<const std::uint8_t> bytes);
+
+// True when the bytes start with the .nmc magic.
+bool looks_like_nmc(std::span<const std::uint8_t> bytes);
+
+}  // namespace nmc

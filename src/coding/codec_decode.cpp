@@ -1,0 +1,161 @@
+// The decode() and inspect() facades (decoder side: links no encoder,
+// remesher, metric or forward-transform code).
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <new>
+#include <string>
+
+#include "coding/codec_decoder.h"
+#include "coding/connectivity_decoder.h"
+#include "coding/container_reader.h"
+#include "coding/zerotree_decoder.h"
+
+namespace nmc {
+
+Status DecodeOptions::validate() const {
+  if (!std::isfinite(flatness) || flatness < 0 || flatness > 1) return invalid_argument("flatness must be in [0, 1]");
+  if (max_level < -1 || max_level > detail::kMaxDepth)
+    return invalid_argument("max level must be in [0, " + std::to_string(detail::kMaxDepth) + "]");
+  if (max_faces == 0) return invalid_argument("max faces must be positive");
+  return ok_status();
+}
+
+bool looks_like_nmc(std::span<const std::uint8_t> bytes) {
+  return bytes.size() >= 4 && std::memcmp(bytes.data(), detail::kNmcMagic, 4) == 0;
+}
+
+namespace detail {
+
+Result<ZerotreeLayout> layout_for(const NmcHeader& header, const TriangleMesh& base_connectivity) {
+  Result<SemiRegularMesh> mesh = SemiRegularMesh::from_base(base_connectivity);
+  if (!mesh.ok()) return Status(StatusCode::CorruptStream, "nmc: decoded base mesh is invalid: " + mesh.status().message());
+  ZerotreeLayout layout;
+  layout.depth = header.depth;
+  layout.base_bits = header.quantization_bits;
+  layout.top_plane = header.top_plane;
+  layout.base_vertices = static_cast<std::uint32_t>(header.base_vertices);
+  for (EdgeRef e : mesh->edges(0)) layout.root_boundary.push_back(mesh->is_boundary_edge(0, e.face, e.k) ? 1 : 0);
+  return layout;
+}
+
+Result<Reconstruction> reconstruct_stream(const NmcHeader& header, const TriangleMesh& base_connectivity,
+                                          std::vector<NodeValue> values, std::vector<Vec3d> base_positions,
+                                          const DecodeOptions& options) {
+  const int max_level = options.max_level < 0 ? header.depth : options.max_level;
+  if (max_level < header.depth)
+    values.erase(std::remove_if(values.begin(), values.end(),
+                                [&](const NodeValue& v) { return key_level(v.key) >= max_level; }),
+                 values.end());
+  TriangleMesh base;
+  base.triangles = base_connectivity.triangles;
+  base.positions = std::move(base_positions);
+  ReconstructionInput in;
+  in.base = &base;
+  in.transform = header.transform == 1 ? WaveletTransform::Loop : WaveletTransform::Butterfly;
+  in.nodes = std::move(values);
+  const Vec3d size{header.bbox_size[0], header.bbox_size[1], header.bbox_size[2]};
+  in.flatness_abs = options.flatness * norm(size);
+  in.max_level = max_level;
+  in.max_faces = options.max_faces;
+  return reconstruct(std::move(in));
+}
+
+namespace {
+
+struct Sections {
+  ParsedHeader parsed;
+  TriangleMesh base;
+  ZerotreeLayout layout;
+  std::span<const std::uint8_t> payload;
+  bool complete = false;
+};
+
+Result<Sections> read_sections(std::span<const std::uint8_t> bytes, std::uint64_t max_bytes) {
+  Sections s;
+  NMC_ASSIGN_OR_RETURN(s.parsed, read_header(bytes));
+  const NmcHeader& h = s.parsed.header;
+  const std::size_t conn_begin = s.parsed.header_bytes;
+  const std::uint64_t fixed = conn_begin + h.connectivity_bytes;
+  if (max_bytes != 0 && max_bytes < fixed)
+    return Status(StatusCode::CorruptStream, "nmc: " + std::to_string(max_bytes) +
+                                                 " bytes do not hold the header and base section (" +
+                                                 std::to_string(fixed) + " bytes)");
+  NMC_ASSIGN_OR_RETURN(s.base, decode_connectivity(bytes.subspan(conn_begin, h.connectivity_bytes),
+                                                   static_cast<std::uint32_t>(h.base_vertices),
+                                                   static_cast<std::uint32_t>(h.base_faces)));
+  NMC_ASSIGN_OR_RETURN(s.layout, layout_for(h, s.base));
+  std::uint64_t present = bytes.size() - fixed;
+  if (max_bytes != 0) present = std::min(present, max_bytes - fixed);
+  s.payload = bytes.subspan(fixed, present);
+  s.complete = present == h.payload_bytes && !(h.flags & kFlagEncoderCut);
+  return s;
+}
+
+}  // namespace
+}  // namespace detail
+
+Result<DecodedMesh> decode(std::span<const std::uint8_t> bytes, const DecodeOptions& options) {
+  using namespace detail;
+  NMC_RETURN_IF_ERROR(options.validate());
+  try {
+    NMC_ASSIGN_OR_RETURN(Sections s, read_sections(bytes, options.max_bytes));
+    const NmcHeader& h = s.parsed.header;
+    ZerotreeDecoded zt = decode_zerotree(s.layout, s.payload, s.complete, h.node_budget, false);
+    if (zt.result == RunResult::OverBudget) return Status(StatusCode::CorruptStream, "nmc: more tree nodes than declared");
+    const double step = h.step();
+    std::vector<NodeValue> values = collect_values(zt.state, step, h.flags & kFlagLevelWeighting);
+    const Vec3d bbox_min{h.bbox_min[0], h.bbox_min[1], h.bbox_min[2]};
+    std::vector<Vec3d> base = collect_base(zt.state, bbox_min, step);
+    NMC_ASSIGN_OR_RETURN(Reconstruction r, reconstruct_stream(h, s.base, std::move(values), std::move(base), options));
+    DecodedMesh out;
+    out.mesh = std::move(r.mesh);
+    const std::uint64_t fixed = s.parsed.header_bytes + h.connectivity_bytes;
+    out.bytes_used = fixed + zt.bytes_used;
+    out.bytes_total = fixed + h.payload_bytes;
+    out.truncated = !s.complete;
+    out.planes_completed = zt.planes_completed;
+    return out;
+  } catch (const std::bad_alloc&) {
+    return resource_limit("nmc: out of memory while decoding");
+  }
+}
+
+Result<StreamInfo> inspect(std::span<const std::uint8_t> bytes) {
+  using namespace detail;
+  try {
+    NMC_ASSIGN_OR_RETURN(Sections s, read_sections(bytes, 0));
+    const NmcHeader& h = s.parsed.header;
+    ZerotreeDecoded zt = decode_zerotree(s.layout, s.payload, s.complete, h.node_budget, true);
+    if (zt.result == RunResult::OverBudget) return Status(StatusCode::CorruptStream, "nmc: more tree nodes than declared");
+    StreamInfo info;
+    info.version_major = h.version_major;
+    info.version_minor = h.version_minor;
+    info.transform = h.transform == 1 ? CodecTransform::Loop : CodecTransform::Butterfly;
+    info.levels = h.depth;
+    info.quantization_bits = h.quantization_bits;
+    info.level_weighting = h.flags & kFlagLevelWeighting;
+    info.encoder_cut = h.flags & kFlagEncoderCut;
+    info.top_plane = h.top_plane;
+    info.bbox_min = {h.bbox_min[0], h.bbox_min[1], h.bbox_min[2]};
+    info.bbox_size = {h.bbox_size[0], h.bbox_size[1], h.bbox_size[2]};
+    info.source_vertices = h.source_vertices;
+    info.hierarchy_vertices = h.hierarchy_vertices;
+    info.base_vertices = h.base_vertices;
+    info.base_faces = h.base_faces;
+    info.node_budget = h.node_budget;
+    const std::uint64_t fixed = s.parsed.header_bytes + h.connectivity_bytes;
+    info.bytes_total = fixed + h.payload_bytes;
+    info.bytes_present = fixed + s.payload.size();
+    info.parts.header_bytes = s.parsed.header_bytes;
+    info.parts.base_connectivity_bytes = h.connectivity_bytes;
+    info.parts.payload_bytes = h.payload_bytes;
+    info.parts.base_positions_bytes = zt.part_bytes[0];
+    for (int c = 0; c < 3; ++c) info.parts.component_bytes[c] = zt.part_bytes[1 + c];
+    return info;
+  } catch (const std::bad_alloc&) {
+    return resource_limit("nmc: out of memory while inspecting");
+  }
+}
+
+}  // namespace nmc

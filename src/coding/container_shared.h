@@ -1,0 +1,44 @@
+// The .nmc container: header fields and limits (normative: docs/FORMAT.md §2).
+#pragma once
+
+#include <cstdint>
+
+namespace nmc::detail {
+
+inline constexpr char kNmcMagic[4] = {'N', 'M', 'C', 'S'};
+inline constexpr std::uint8_t kNmcVersionMajor = 1;
+inline constexpr std::uint8_t kNmcVersionMinor = 0;
+inline constexpr std::uint8_t kFlagLevelWeighting = 1;
+inline constexpr std::uint8_t kFlagEncoderCut = 2;
+inline constexpr int kMaxQuantizationBits = 24;
+inline constexpr int kMinQuantizationBits = 4;
+inline constexpr int kMaxTopPlane = 30;
+inline constexpr int kMaxDepth = 15;  // kMaxLevels - 1
+inline constexpr std::uint64_t kMaxNodeBudget = std::uint64_t{1} << 27;
+// A binary decision costs at least 0.011 bits (arith_shared.h, trap 1), so a
+// byte carries at most 728 symbols; each symbol materializes at most 4 nodes.
+inline constexpr std::uint64_t kMaxSymbolsPerByte = 728;
+inline constexpr std::size_t kFixedHeaderBytes = 36;
+
+struct NmcHeader {
+  std::uint8_t version_major = kNmcVersionMajor, version_minor = kNmcVersionMinor;
+  std::uint8_t transform = 0;  // 0 Butterfly, 1 Loop
+  std::uint8_t depth = 0;
+  std::uint8_t quantization_bits = 0;
+  std::uint8_t flags = 0;
+  std::int8_t top_plane = -1;
+  float bbox_min[3] = {0, 0, 0};
+  float bbox_size[3] = {0, 0, 0};
+  std::uint64_t source_vertices = 0;
+  std::uint64_t hierarchy_vertices = 0;
+  std::uint64_t base_vertices = 0;
+  std::uint64_t base_faces = 0;
+  std::uint64_t connectivity_bytes = 0;
+  std::uint64_t node_budget = 0;
+  std::uint64_t payload_bytes = 0;
+
+  // The finest quantization step (model units).
+  double step() const;
+};
+
+}  // namespace nmc::detail

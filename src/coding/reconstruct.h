@@ -1,0 +1,46 @@
+// Decoder-side reconstruction: grows the hierarchy from the decoded non-zero
+// coefficients, refines it further by flatness with zero details, runs the
+// inverse wavelet transform level by level and extracts the mesh. The
+// encoder calls the same function to predict what a decoder will output
+// (the closed loop).
+//
+// This work is based on: Khodakovsky, Guskov, "Compression of Normal Meshes"
+// (2003) — split only faces that receive a non-zero coefficient, then
+// subdivide to a flatness threshold; Zorin, Schröder, Sweldens (1996) — the
+// Butterfly predictor used by the flatness test.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "mesh/semi_regular_mesh.h"
+#include "nmc/status.h"
+#include "wavelet/wavelet.h"
+
+namespace nmc::detail {
+
+struct NodeValue {
+  std::uint64_t key = 0;  // node_key(level, index) of the edge tree
+  Vec3d value;            // frame components (n, t1, t2), model units
+};
+
+struct ReconstructionInput {
+  const TriangleMesh* base = nullptr;  // decoded base: connectivity + level-0 (scale) points
+  WaveletTransform transform = WaveletTransform::Butterfly;
+  std::vector<NodeValue> nodes;        // non-zero coefficients, any order (sorted inside)
+  double flatness_abs = 0;             // split a leaf while its Butterfly offset exceeds this (<= 0: off)
+  int max_level = 0;                   // no face finer than this level
+  std::uint64_t max_faces = 0;         // flatness stops before a level would exceed this many faces
+};
+
+struct Reconstruction {
+  TriangleMesh mesh;
+  std::size_t hierarchy_vertices = 0;
+  int depth = 0;
+};
+
+// CorruptStream if a node cannot exist on this base (e.g. slot 3 of a
+// boundary edge); ResourceLimit if the hierarchy would exceed max_faces.
+Result<Reconstruction> reconstruct(ReconstructionInput input);
+
+}  // namespace nmc::detail

@@ -1,0 +1,97 @@
+// Zerotree decoder (see zerotree_decoder.h and zerotree_shared.h).
+//
+// This work is based on: Said, Pearlman, SPIHT (1996); Khodakovsky,
+// Schröder, Sweldens, "Progressive Geometry Compression" (2000).
+#include "coding/zerotree_decoder.h"
+
+#include <algorithm>
+
+#include "coding/arith_decoder.h"
+
+namespace nmc::detail {
+namespace {
+
+class DecoderIo {
+ public:
+  DecoderIo(std::span<const std::uint8_t> payload, bool complete, std::uint64_t budget, bool tally)
+      : coder_(payload, complete), budget_(budget), tally_(tally) {}
+
+  int code(BitModel& model, int) {
+    const BitModel before = model;
+    const int bit = coder_.decode(model);
+    if (tally_) cost_[part_] += bit_cost_fixed(before, bit);
+    return bit;
+  }
+  bool stop() const { return coder_.exhausted(); }
+  bool budget(std::uint64_t total) const { return total <= budget_; }
+  void set_part(int part) { part_ = part; }
+  void end_of_plane(int) { ++planes_; }
+  static int point_sig(int, std::uint32_t, int) { return 0; }
+  static int desc_sig(int, std::uint32_t, int) { return 0; }
+  static int grand_sig(int, std::uint32_t, int) { return 0; }
+  static int sign(int, std::uint32_t) { return 0; }
+  static int mag_bit(int, std::uint32_t, int) { return 0; }
+  static int base_bit(std::size_t, int) { return 0; }
+  static void on_children(int, std::uint32_t) {}
+
+  const ArithDecoder& coder() const { return coder_; }
+  int planes() const { return planes_; }
+  double cost_bytes(int part) const { return static_cast<double>(cost_[part]) / 65536.0 / 8.0; }
+
+ private:
+  ArithDecoder coder_;
+  std::uint64_t budget_;
+  bool tally_;
+  int part_ = 0;
+  int planes_ = 0;
+  std::uint64_t cost_[4] = {0, 0, 0, 0};
+};
+
+}  // namespace
+
+ZerotreeDecoded decode_zerotree(const ZerotreeLayout& layout, std::span<const std::uint8_t> payload, bool complete,
+                                std::uint64_t node_budget, bool tally) {
+  ZerotreeDecoded out;
+  out.state.init(layout);
+  DecoderIo io(payload, complete, node_budget, tally);
+  out.result = run_zerotree(out.state, io);
+  out.bytes_used = io.coder().bytes_used();
+  out.planes_completed = io.planes();
+  for (int p = 0; p < 4; ++p) out.part_bytes[p] = io.cost_bytes(p);
+  return out;
+}
+
+std::vector<NodeValue> collect_values(const ZerotreeState& state, double step, bool weighting) {
+  struct Entry {
+    std::uint64_t key;
+    int comp;
+    double value;
+  };
+  std::vector<Entry> entries;
+  for (int c = 0; c < kComponents; ++c)
+    for (std::uint32_t id : state.comp[c].lsp) {
+      const ZtNode& n = state.comp[c].nodes[id];
+      const double magnitude = estimate(n.mag, n.plane) * step / level_weight(n.level, weighting);
+      entries.push_back({n.key, c, n.negative ? -magnitude : magnitude});
+    }
+  std::sort(entries.begin(), entries.end(),
+            [](const Entry& a, const Entry& b) { return a.key != b.key ? a.key < b.key : a.comp < b.comp; });
+  std::vector<NodeValue> values;
+  for (const Entry& e : entries) {
+    if (values.empty() || values.back().key != e.key) values.push_back({e.key, Vec3d{}});
+    values.back().value[e.comp] = e.value;
+  }
+  return values;
+}
+
+std::vector<Vec3d> collect_base(const ZerotreeState& state, Vec3d bbox_min, double step) {
+  std::vector<Vec3d> base(state.layout.base_vertices);
+  for (std::size_t v = 0; v < base.size(); ++v)
+    for (int c = 0; c < 3; ++c) {
+      const std::size_t i = 3 * v + static_cast<std::size_t>(c);
+      base[v][c] = bbox_min[c] + estimate(state.base_value[i], state.base_plane[i]) * step;
+    }
+  return base;
+}
+
+}  // namespace nmc::detail

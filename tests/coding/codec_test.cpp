@@ -1,0 +1,261 @@
+// The .nmc codec end to end: determinism, closed loop, embedded error
+// behaviour, full-rate accuracy, the normal-mesh case, robustness.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "coding/codec_encoder.h"
+#include "mesh/nrm_format.h"
+#include "nmc/codec.h"
+#include "nmc/metric.h"
+#include "support/semi_regular_families.h"
+#include "wavelet/stencil.h"
+#include "wavelet/wavelet.h"
+
+namespace nmc {
+namespace {
+
+SemiRegularSurface displaced_surface(const TriangleMesh& base, int levels, double fraction, double amplitude,
+                                     std::uint64_t seed) {
+  SemiRegularSurface s;
+  s.mesh = test::refine(base, levels, fraction, seed);
+  s.positions = test::displaced_positions(s.mesh, base, amplitude, seed + 1);
+  s.source_vertices = s.mesh.num_vertices();
+  return s;
+}
+
+// A normal semi-regular mesh: Butterfly predictions offset along the frame
+// normal only (as in the wavelet tests).
+[[maybe_unused]] SemiRegularSurface normal_surface(const TriangleMesh& base, int levels, double fraction, std::uint64_t seed) {
+  SemiRegularSurface s;
+  s.mesh = test::refine(base, levels, fraction, seed);
+  WaveletCoefficients c;
+  c.scale = base.positions;
+  c.details.resize(s.mesh.num_vertices() - s.mesh.num_base_vertices());
+  test::TestRng rng(seed);
+  const std::vector<std::size_t> offsets = level_vertex_offsets(s.mesh);
+  for (std::size_t i = 0; i < c.details.size(); ++i) {
+    const int level = s.mesh.birth_level(static_cast<std::uint32_t>(i + s.mesh.num_base_vertices()));
+    c.details[i] = {0.05 * rng.symmetric() / std::pow(2.0, level), 0, 0};
+  }
+  s.positions = inverse_transform(s.mesh, c, WaveletTransform::Butterfly);
+  s.source_vertices = s.mesh.num_vertices();
+  return s;
+}
+
+// Full rate: a coefficient that quantizes to zero leaves its faces unsplit
+// in the decoder (a virtual zero); a vanishing flatness threshold refills
+// them with zero details, exactly as the encoder's hierarchy reads them.
+DecodeOptions exact_options() {
+  DecodeOptions o;
+  o.flatness = 1e-12;
+  return o;
+}
+
+MetricOptions quick_metric() {
+  MetricOptions mo;
+  mo.samples = 20000;  // enough for max/RMS at the 1e-3 relative level on these small meshes
+  mo.threads = 1;
+  return mo;
+}
+
+double rms_error(const TriangleMesh& a, const TriangleMesh& b) { return measure_error(a, b, quick_metric()).value().rms; }
+
+TEST(Codec, RoundTripAtFullRateWithinTheQuantizationStep) {
+  for (const auto& family : test::base_families()) {
+    if (family.name == "valence3to12") continue;  // many components: covered by the connectivity test
+    SemiRegularSurface s = displaced_surface(family.base, 3, 1.0, 0.05, 3);
+    EncodeOptions eo;
+    eo.quantization_bits = 16;
+    Result<EncodedStream> enc = encode(s, eo);
+    ASSERT_TRUE(enc.ok()) << family.name << ": " << enc.status().message();
+    Result<DecodedMesh> dec = decode(enc->bytes, exact_options());
+    ASSERT_TRUE(dec.ok()) << family.name << ": " << dec.status().message();
+    EXPECT_FALSE(dec->truncated);
+    EXPECT_EQ(dec->bytes_used, enc->bytes.size());
+    const TriangleMesh original = s.mesh.extract(s.positions);
+    // Per coordinate the base is within step/2 and a detail of edge level j
+    // within 2^j·step/2 (level weighting): the RMS error stays below the
+    // finest level's step 2^(J-1)·step. The max is looser: frames come from
+    // the decoded coarser level, and on these randomly displaced (partly
+    // folded) meshes a frame can turn a lot for a small coarse error; bound
+    // it by 2^8 steps (measured: 126 steps on the molecule at 16 bits). The
+    // decoder numbers vertices its own way: compare surfaces.
+    const StreamInfo info = inspect(enc->bytes).value();
+    const double step = std::max({info.bbox_size.x, info.bbox_size.y, info.bbox_size.z}) / 65536.0;
+    const ErrorReport error = measure_error(original, dec->mesh, quick_metric()).value();
+    EXPECT_LE(error.rms, 4.0 * step) << family.name;
+    EXPECT_LE(error.max, 256.0 * step) << family.name;
+    EXPECT_GT(error.max, 0.0) << family.name;  // quantization happened
+  }
+}
+
+TEST(Codec, EncodingIsDeterministic) {
+  SemiRegularSurface s = displaced_surface(make_torus(8, 4), 3, 0.5, 0.05, 5);
+  EXPECT_EQ(encode(s, {}).value().bytes, encode(s, {}).value().bytes);
+  EncodeOptions loop;
+  loop.transform = CodecTransform::Loop;
+  EXPECT_EQ(encode(s, loop).value().bytes, encode(s, loop).value().bytes);
+}
+
+// Closed loop: after each complete bitplane round the encoder predicts the
+// decoder's output from exactly that many bytes; the decoder reproduces it
+// bit for bit (Butterfly and Loop, uniform and adaptive).
+TEST(Codec, ClosedLoopCheckpointsAreReproducedBitForBit) {
+  for (CodecTransform transform : {CodecTransform::Butterfly, CodecTransform::Loop}) {
+    for (double fraction : {1.0, 0.4}) {
+      SemiRegularSurface s = displaced_surface(make_torus(8, 4), 3, fraction, 0.05, 7);
+      EncodeOptions eo;
+      eo.transform = transform;
+      eo.quantization_bits = 14;
+      DecodeOptions d;  // default flatness: the pass is part of the loop
+      std::vector<detail::EncoderCheckpoint> checkpoints;
+      EncodedStream enc = detail::encode_surface(s, eo, &checkpoints, d).value();
+      ASSERT_GE(checkpoints.size(), 10u);
+      for (const detail::EncoderCheckpoint& cp : checkpoints) {
+        std::vector<std::uint8_t> prefix(enc.bytes.begin(), enc.bytes.begin() + static_cast<std::ptrdiff_t>(cp.stream_bytes));
+        DecodedMesh dec = decode(prefix, d).value();
+        ASSERT_EQ(dec.mesh.triangles, cp.mesh.triangles) << "plane " << cp.plane;
+        ASSERT_EQ(dec.mesh.positions, cp.mesh.positions) << "plane " << cp.plane;  // exact equality
+      }
+    }
+  }
+}
+
+// Embedded: over prefixes of 2^k bytes (and the whole stream) the error
+// against the uncompressed hierarchy never increases. Tolerance: 2% of the
+// previous error plus 1e-6 of the diagonal, for the metric's sampling noise
+// (20000 samples) on steps that add few bits.
+TEST(Codec, ErrorNeverIncreasesOverPowerOfTwoPrefixes) {
+  for (const char* name : {"icosahedron", "torus", "cylinder"}) {
+    TriangleMesh base;
+    for (const auto& f : test::base_families())
+      if (f.name == name) base = f.base;
+    SemiRegularSurface s = displaced_surface(base, 4, 1.0, 0.03, 11);
+    EncodedStream enc = encode(s, {}).value();
+    const TriangleMesh original = s.mesh.extract(s.positions);
+    const double diag = compute_mesh_info(original).bbox_diag;
+    double previous = 1e300;
+    const std::size_t fixed = enc.parts.header_bytes + enc.parts.base_connectivity_bytes;
+    std::vector<std::size_t> sizes;
+    for (std::size_t b = 1; b < enc.bytes.size(); b *= 2)
+      if (b >= fixed) sizes.push_back(b);
+    sizes.push_back(enc.bytes.size());
+    for (std::size_t size : sizes) {
+      std::vector<std::uint8_t> prefix(enc.bytes.begin(), enc.bytes.begin() + static_cast<std::ptrdiff_t>(size));
+      DecodedMesh dec = decode(prefix, {}).value();
+      const double e = rms_error(original, dec.mesh);
+      EXPECT_LE(e, previous * 1.02 + 1e-6 * diag) << name << " at " << size << " bytes";
+      previous = std::min(previous, e);
+    }
+    EXPECT_LT(previous, 1e-3 * diag) << name;
+  }
+}
+
+// The normal-mesh case: details purely normal, so the tangential coders have
+// nothing to say and must cost < 1% of the stream.
+TEST(Codec, TangentialCodersOfANormalMeshCostUnderOnePercent) {
+  for (double fraction : {1.0, 0.5}) {
+    SemiRegularSurface s = normal_surface(test::base_families()[6].base, 3, fraction, 3);
+    EncodedStream enc = encode(s, {}).value();
+    const StreamInfo info = inspect(enc.bytes).value();
+    const double total = static_cast<double>(enc.bytes.size());
+    EXPECT_LT(info.parts.component_bytes[1] + info.parts.component_bytes[2], 0.01 * total)
+        << info.parts.component_bytes[1] << " + " << info.parts.component_bytes[2] << " of " << total;
+    EXPECT_GT(info.parts.component_bytes[0], 0.5 * static_cast<double>(info.parts.payload_bytes));
+    // The part costs add up to the payload within the coder's flush.
+    const double parts = info.parts.base_positions_bytes + info.parts.component_bytes[0] +
+                         info.parts.component_bytes[1] + info.parts.component_bytes[2];
+    EXPECT_NEAR(parts, static_cast<double>(info.parts.payload_bytes), 8.0);
+  }
+}
+
+// Every prefix length of small streams decodes without error (the header
+// and base section must be complete: shorter prefixes are CorruptStream).
+TEST(Codec, EveryPrefixDecodes) {
+  for (CodecTransform transform : {CodecTransform::Butterfly, CodecTransform::Loop}) {
+    SemiRegularSurface s = displaced_surface(make_open_cylinder(6, 2), 2, 0.6, 0.05, 2);
+    EncodeOptions eo;
+    eo.transform = transform;
+    eo.quantization_bits = 10;
+    EncodedStream enc = encode(s, eo).value();
+    const std::size_t fixed = enc.parts.header_bytes + enc.parts.base_connectivity_bytes;
+    ASSERT_LT(enc.bytes.size(), 3000u);
+    for (std::size_t size = 0; size <= enc.bytes.size(); ++size) {
+      std::vector<std::uint8_t> prefix(enc.bytes.begin(), enc.bytes.begin() + static_cast<std::ptrdiff_t>(size));
+      Result<DecodedMesh> dec = decode(prefix, {});
+      if (size < fixed) {
+        ASSERT_FALSE(dec.ok()) << size;
+        EXPECT_TRUE(dec.status().code() == StatusCode::CorruptStream || dec.status().code() == StatusCode::ParseError)
+            << size;
+      } else {
+        ASSERT_TRUE(dec.ok()) << size << ": " << dec.status().message();
+        EXPECT_EQ(dec->truncated, size < enc.bytes.size());
+        EXPECT_LE(dec->bytes_used, size);
+        EXPECT_FALSE(dec->mesh.triangles.empty());
+      }
+    }
+  }
+}
+
+// 1e4 random single-byte corruptions never crash, hang or over-allocate
+// (ASan); they either decode or fail with a Status.
+TEST(Codec, RandomSingleByteCorruptionsAreSafe) {
+  SemiRegularSurface s = displaced_surface(make_icosahedron(), 2, 0.5, 0.05, 4);
+  EncodeOptions eo;
+  eo.quantization_bits = 8;
+  EncodedStream enc = encode(s, eo).value();
+  DecodeOptions d;
+  d.max_faces = 1 << 12;  // a corrupted depth may ask for deep flatness refinement: keep it small
+  test::TestRng rng(21);
+  int ok = 0;
+  for (int i = 0; i < 10000; ++i) {
+    std::vector<std::uint8_t> bad = enc.bytes;
+    bad[rng.next() % bad.size()] ^= static_cast<std::uint8_t>(1 + rng.next() % 255);
+    d.flatness = (i & 1) ? 0.0 : 1e-3;  // half without the flatness pass (time under ASan)
+    Result<DecodedMesh> dec = decode(bad, d);
+    if (dec.ok()) {
+      ++ok;
+      for (const Triangle& t : dec->mesh.triangles)
+        for (std::uint32_t v : t) ASSERT_LT(v, dec->mesh.positions.size());
+    }
+  }
+  EXPECT_GT(ok, 0);
+}
+
+TEST(Codec, RejectsBadMagicVersionAndTrailingBytes) {
+  SemiRegularSurface s = displaced_surface(make_icosahedron(), 1, 1.0, 0.05, 4);
+  EncodedStream enc = encode(s, {}).value();
+  std::vector<std::uint8_t> bad = enc.bytes;
+  bad[0] = 'X';
+  EXPECT_EQ(decode(bad, {}).status().code(), StatusCode::ParseError);
+  bad = enc.bytes;
+  bad[4] = 2;
+  EXPECT_EQ(decode(bad, {}).status().code(), StatusCode::UnsupportedVersion);
+  bad = enc.bytes;
+  bad.push_back(0);
+  EXPECT_EQ(decode(bad, {}).status().code(), StatusCode::CorruptStream);
+  EXPECT_NE(decode(bad, {}).status().message().find("trailing"), std::string::npos);
+}
+
+// The encoder's cut (--max-bytes) gives a valid, smaller stream whose
+// decoding equals decoding the same prefix of the full stream.
+TEST(Codec, EncoderCutMatchesDecoderCut) {
+  SemiRegularSurface s = displaced_surface(make_torus(8, 4), 3, 1.0, 0.05, 8);
+  EncodedStream full = encode(s, {}).value();
+  EncodeOptions eo;
+  eo.max_bytes = full.bytes.size() / 3;
+  EncodedStream cut = encode(s, eo).value();
+  EXPECT_LE(cut.bytes.size(), eo.max_bytes);
+  DecodedMesh a = decode(cut.bytes, {}).value();
+  DecodeOptions d;
+  d.max_bytes = cut.bytes.size();
+  DecodedMesh b = decode(full.bytes, d).value();
+  EXPECT_TRUE(a.truncated);
+  EXPECT_EQ(a.mesh.positions, b.mesh.positions);
+  EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
+}
+
+}  // namespace
+}  // namespace nmc
