@@ -75,6 +75,7 @@ int run_remesh(RemeshArgs args) {
                 {"non_normal", s.non_normal},
                 {"non_normal_fraction", fraction},
                 {"split_bowties", s.split_bowties},
+                {"folded_faces", s.folded_faces},
                 {"rms_rel", error->rms_rel()},
                 {"max_rel", error->max_rel()},
                 {"psnr_db", json_number(error->psnr_db())},

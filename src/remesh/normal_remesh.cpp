@@ -45,6 +45,7 @@ inline Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
 inline Vec2 operator*(double s, Vec2 a) { return {s * a.x, s * a.y}; }
 inline double orient(Vec2 a, Vec2 b, Vec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
 
+constexpr double kStretchFactor = 2.0;
 constexpr Vec2 kCorner[3] = {{0.0, 0.0}, {1.0, 0.0}, {0.5, 0.8660254037844386}};
 constexpr double kRefArea2 = 0.8660254037844386;  // orient() of the reference triangle
 
@@ -176,8 +177,9 @@ class Charts {
     }
     return std::nullopt;
   }
-  std::optional<Vec2> in_chart(std::uint32_t f, const BaseParam& p) const {
-    auto c = corners_in(f, p.face);
+  // `two_steps`: also through a second base edge (see corners_in).
+  std::optional<Vec2> in_chart(std::uint32_t f, const BaseParam& p, bool two_steps = true) const {
+    auto c = two_steps ? corners_in(f, p.face) : adjacent_corners(f, p.face);
     if (!c) {
       // A base vertex (or a point at one) is representable in every chart of
       // its faces: it is that chart's corner.
@@ -333,10 +335,14 @@ class Remesher {
   std::optional<Vec2> vertex_in_chart(std::uint32_t base_face, std::uint32_t v) const {
     return charts_.in_chart(base_face, vparam_[v]);
   }
-  std::optional<Vec2> input_in_chart(std::uint32_t base_face, std::uint32_t input_vertex) const {
-    return charts_.in_chart(base_face, domain_.params[input_vertex]);
+  std::optional<Vec2> input_in_chart(std::uint32_t base_face, std::uint32_t input_vertex, bool two_steps = true) const {
+    return charts_.in_chart(base_face, domain_.params[input_vertex], two_steps);
   }
   void place(std::uint32_t v);
+  bool children_folded(int level, std::uint32_t f) const;
+  // The surface point of parameter q: on the input triangle whose chart
+  // image contains q, or (holes of the charts around base vertices) the
+  // nearest point of the triangle that comes closest.
   Vec3d surface_at(std::uint32_t base_face, Vec2 q, BaseParam& param) const;
   void distribute(int level, std::uint32_t f);
   Leaf leaf(int level, std::uint32_t f) const;
@@ -423,8 +429,10 @@ void Remesher::place(std::uint32_t v) {
       if (!intersect_line(s, frame.n, in_.positions[t[0]], in_.positions[t[1]], in_.positions[t[2]], tt, w)) continue;
       for (double& x : w) x = std::clamp(x, 0.0, 1.0);
       double sw = w[0] + w[1] + w[2];
-      std::optional<Vec2> q0 = input_in_chart(base_face, t[0]), q1 = input_in_chart(base_face, t[1]),
-                          q2 = input_in_chart(base_face, t[2]);
+      // Hits are located through one unfolding at most: the two-step chart
+      // overlaps itself around low-valence base vertices.
+      std::optional<Vec2> q0 = input_in_chart(base_face, t[0], false), q1 = input_in_chart(base_face, t[1], false),
+                          q2 = input_in_chart(base_face, t[2], false);
       if (!q0 || !q1 || !q2) {
         ++hit_unmapped_;
         continue;
@@ -452,6 +460,23 @@ void Remesher::place(std::uint32_t v) {
   }
 }
 
+// True when a child of split face f is not positively oriented in the
+// chart of its root (a fold-over of the parameterization).
+bool Remesher::children_folded(int level, std::uint32_t f) const {
+  const std::uint32_t child = mesh_.first_child(level, f);
+  const std::uint32_t base_face = root(level, f);
+  for (std::uint32_t j = 0; j < 4; ++j) {
+    std::array<Vec2, 3> tri{};
+    for (int k = 0; k < 3; ++k) {
+      auto q = vertex_in_chart(base_face, mesh_.corners(level + 1, child + j)[k]);
+      if (!q) return false;  // not representable: cannot tell
+      tri[static_cast<std::size_t>(k)] = *q;
+    }
+    if (!(orient(tri[0], tri[1], tri[2]) > 0)) return true;
+  }
+  return false;
+}
+
 // Hands the input vertices of a split face to its children (by chart).
 void Remesher::distribute(int level, std::uint32_t f) {
   std::vector<std::uint32_t> pts = std::move(points_[level][f]);
@@ -471,6 +496,7 @@ void Remesher::distribute(int level, std::uint32_t f) {
       } else tri[j][static_cast<std::size_t>(k)] = *q;
     }
   if (!ok) ++bad_children_;
+
   for (std::uint32_t p : pts) {
     std::uint32_t best_child = 3;
     std::optional<Vec2> q = input_in_chart(base_face, p);
@@ -497,8 +523,14 @@ Remesher::Leaf Remesher::leaf(int level, std::uint32_t f) const {
   const Triangle& t = mesh_.corners(level, f);
   const std::vector<Vec3d>& pos = *positions_;
   double worst = 0, sum = 0;
+  // Points much farther from the face than its size are where the
+  // parameterization is badly stretched: splitting does not bring them
+  // closer, so they do not steer the refinement.
+  const double size2 = std::max({squared_norm(pos[t[1]] - pos[t[0]]), squared_norm(pos[t[2]] - pos[t[1]]),
+                                 squared_norm(pos[t[0]] - pos[t[2]])});
   for (std::uint32_t p : points_[level][f]) {
     double d2 = detail::point_triangle_squared_distance(in_.positions[p], pos[t[0]], pos[t[1]], pos[t[2]]);
+    if (d2 > kStretchFactor * kStretchFactor * size2) continue;
     worst = std::max(worst, d2);
     sum += d2;
   }
@@ -566,6 +598,42 @@ void Remesher::run(std::vector<Vec3d>& positions, std::vector<char>& non_normal,
     }
   }
   stats.levels = mesh_.depth();
+  for (int j = 0; j + 1 < mesh_.num_levels(); ++j)
+    for (std::uint32_t f = 0; f < mesh_.num_faces(j); ++f)
+      if (mesh_.is_split(j, f) && children_folded(j, f)) ++stats.folded_faces;
+  // Development diagnostics on stderr.
+  if (std::getenv("NMC_REMESH_DEBUG")) {
+    std::vector<Leaf> leaves;
+    double total = 0;
+    for (int j = 0; j < mesh_.num_levels(); ++j)
+      for (std::uint32_t f = 0; f < mesh_.num_faces(j); ++f)
+        if (!mesh_.is_split(j, f)) {
+          leaves.push_back(leaf(j, f));
+          total += leaves.back().key;
+        }
+    std::sort(leaves.begin(), leaves.end(), [](const Leaf& a, const Leaf& b) { return a.key > b.key; });
+    std::size_t inconsistent[2] = {0, 0};
+    for (std::uint32_t v = static_cast<std::uint32_t>(mesh_.num_base_vertices()); v < positions.size(); ++v) {
+      BaseParam dummy;
+      const std::uint32_t f = vparam_[v].face;
+      const Vec3d q = surface_at(f, charts_.local(vparam_[v]), dummy);
+      if (norm(q - positions[v]) > 1e-3 * diag) ++inconsistent[non_normal[v] ? 1 : 0];
+    }
+    std::fprintf(stderr, "vertices whose parameter maps >1e-3 diag away: %zu normal, %zu non-normal\n", inconsistent[0],
+                 inconsistent[1]);
+    double running = 0;
+    for (std::size_t i = 0; i < leaves.size(); ++i) {
+      running += leaves[i].key;
+      if (i < 8) {
+        const Leaf& l = leaves[i];
+        const Triangle& t = mesh_.corners(l.level, l.face);
+        std::fprintf(stderr, "leaf %zu: level %d, %zu points, max %.3g diag, share %.3f, corners nn %d%d%d, edge %.3g\n", i,
+                     l.level, points_[l.level][l.face].size(), l.max_distance / diag, l.key / total,
+                     non_normal[t[0]], non_normal[t[1]], non_normal[t[2]], norm(positions[t[1]] - positions[t[0]]) / diag);
+      }
+      if (i == leaves.size() / 100) std::fprintf(stderr, "top 1%% of leaves: %.3f of the squared error\n", running / total);
+    }
+  }
 }
 
 }  // namespace
