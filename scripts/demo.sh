@@ -21,4 +21,8 @@ echo
 echo "== nmc metric molecule.ply molecule-coarse.ply"
 "$nmc" metric "$out/molecule.ply" "$out/molecule-coarse.ply"
 echo
+echo "== nmc remesh molecule.ply -o molecule.nrm (normal remesh, about as many vertices as the input)"
+"$nmc" remesh "$out/molecule.ply" -o "$out/molecule.nrm"
+"$nmc" info "$out/molecule.nrm"
+echo
 echo "demo: outputs in $out; the CLI is at build/bin/nmc"
