@@ -15,6 +15,7 @@ packages=(
   libgtest-dev libgmock-dev  # tests
   libbenchmark-dev           # benchmarks
   draco                      # the peer codec, for rate-distortion comparisons
+  gnuplot-nox                # rate-distortion plots (nmc rd writes rd.svg)
 )
 if [[ "${1:-}" == "--with-crosscheck" ]]; then
   packages+=(meshlab xvfb xauth)

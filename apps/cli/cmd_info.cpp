@@ -10,6 +10,7 @@
 #include "nmc/io.h"
 #include "mesh/nrm_format.h"
 #include "nmc/mesh.h"
+#include "nmc/codec.h"
 
 namespace nmc::cli {
 namespace {
@@ -105,7 +106,67 @@ int run_nrm_info(const InfoArgs& args) {
   return kExitOk;
 }
 
+// A progressive stream (.nmc): the header and the bytes per part.
+int run_nmc_info(const InfoArgs& args) {
+  Result<std::vector<std::uint8_t>> bytes = read_file_bytes(args.input);
+  if (!bytes.ok()) return report_error(bytes.status());
+  Result<StreamInfo> info = inspect(*bytes);
+  if (!info.ok()) return report_error(info.status().with_prefix(args.input));
+  const StreamParts& p = info->parts;
+  nlohmann::json doc = {
+      {"file", args.input},
+      {"type", "nmc"},
+      {"version", std::to_string(info->version_major) + "." + std::to_string(info->version_minor)},
+      {"transform", info->transform == CodecTransform::Loop ? "loop" : "butterfly"},
+      {"levels", info->levels},
+      {"quantization_bits", info->quantization_bits},
+      {"level_weighting", info->level_weighting},
+      {"encoder_cut", info->encoder_cut},
+      {"top_plane", info->top_plane},
+      {"bbox_min", {info->bbox_min.x, info->bbox_min.y, info->bbox_min.z}},
+      {"bbox_size", {info->bbox_size.x, info->bbox_size.y, info->bbox_size.z}},
+      {"source_vertices", info->source_vertices},
+      {"hierarchy_vertices", info->hierarchy_vertices},
+      {"base_vertices", info->base_vertices},
+      {"base_faces", info->base_faces},
+      {"bytes_total", info->bytes_total},
+      {"bytes_present", info->bytes_present},
+      {"parts",
+       {{"header", p.header_bytes},
+        {"base_connectivity", p.base_connectivity_bytes},
+        {"payload", p.payload_bytes},
+        {"base_positions", json_number(p.base_positions_bytes)},
+        {"normal", json_number(p.component_bytes[0])},
+        {"tangent1", json_number(p.component_bytes[1])},
+        {"tangent2", json_number(p.component_bytes[2])}}},
+      {"base_connectivity_bits_per_face",
+       json_number(8.0 * static_cast<double>(p.base_connectivity_bytes) / static_cast<double>(info->base_faces))}};
+  if (args.json) {
+    print_json(doc);
+    return kExitOk;
+  }
+  std::printf("%s (progressive stream, version %d.%d)\n", args.input.c_str(), info->version_major, info->version_minor);
+  std::printf("  transform             %s, %d levels, %d quantization bits, level weighting %s\n",
+              info->transform == CodecTransform::Loop ? "loop" : "butterfly", info->levels, info->quantization_bits,
+              info->level_weighting ? "on" : "off");
+  std::printf("  base                  %llu vertices, %llu faces\n", static_cast<unsigned long long>(info->base_vertices),
+              static_cast<unsigned long long>(info->base_faces));
+  std::printf("  source vertices       %llu (hierarchy %llu)\n", static_cast<unsigned long long>(info->source_vertices),
+              static_cast<unsigned long long>(info->hierarchy_vertices));
+  std::printf("  bytes                 %llu of %llu present%s\n", static_cast<unsigned long long>(info->bytes_present),
+              static_cast<unsigned long long>(info->bytes_total), info->encoder_cut ? " (cut by the encoder)" : "");
+  std::printf("  header                %llu bytes\n", static_cast<unsigned long long>(p.header_bytes));
+  std::printf("  base connectivity     %llu bytes (%.2f bits per face)\n",
+              static_cast<unsigned long long>(p.base_connectivity_bytes),
+              8.0 * static_cast<double>(p.base_connectivity_bytes) / static_cast<double>(info->base_faces));
+  std::printf("  payload               %llu bytes: base positions %.1f, normal %.1f, tangent1 %.1f, tangent2 %.1f\n",
+              static_cast<unsigned long long>(p.payload_bytes), p.base_positions_bytes, p.component_bytes[0],
+              p.component_bytes[1], p.component_bytes[2]);
+  return kExitOk;
+}
+
 int run_info(const InfoArgs& args) {
+  if (has_extension(args.input, ".nmc")) return run_nmc_info(args);
   if (has_extension(args.input, ".nrm")) return run_nrm_info(args);
   Result<TriangleMesh> mesh = read_mesh(args.input);
   if (!mesh.ok()) return report_error(mesh.status());

@@ -14,5 +14,7 @@ Runner add_generate_command(CLI::App& app);
 Runner add_info_command(CLI::App& app);
 Runner add_metric_command(CLI::App& app);
 Runner add_remesh_command(CLI::App& app);
+Runner add_encode_command(CLI::App& app);
+Runner add_decode_command(CLI::App& app);
 
 }  // namespace nmc::cli

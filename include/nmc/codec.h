@@ -114,6 +114,10 @@ struct StreamInfo {
 // reconstruction). Safe on untrusted input.
 Result<StreamInfo> inspect(std::span<const std::uint8_t> bytes);
 
+// The header fields only (parts left zero except header and base sizes);
+// cheap. Safe on untrusted input.
+Result<StreamInfo> inspect_header(std::span<const std::uint8_t> bytes);
+
 // True when the bytes start with the .nmc magic.
 bool looks_like_nmc(std::span<const std::uint8_t> bytes);
 

@@ -121,13 +121,27 @@ Result<DecodedMesh> decode(std::span<const std::uint8_t> bytes, const DecodeOpti
   }
 }
 
-Result<StreamInfo> inspect(std::span<const std::uint8_t> bytes) {
+namespace {
+
+detail::ZerotreeDecoded no_payload() { return {}; }
+
+Result<StreamInfo> inspect_impl(std::span<const std::uint8_t> bytes, bool payload) {
   using namespace detail;
   try {
-    NMC_ASSIGN_OR_RETURN(Sections s, read_sections(bytes, 0));
-    const NmcHeader& h = s.parsed.header;
-    ZerotreeDecoded zt = decode_zerotree(s.layout, s.payload, s.complete, h.node_budget, true);
-    if (zt.result == RunResult::OverBudget) return Status(StatusCode::CorruptStream, "nmc: more tree nodes than declared");
+    ParsedHeader parsed;
+    std::size_t payload_present = 0;
+    ZerotreeDecoded zt = no_payload();
+    if (payload) {
+      NMC_ASSIGN_OR_RETURN(Sections s, read_sections(bytes, 0));
+      parsed = s.parsed;
+      payload_present = s.payload.size();
+      zt = decode_zerotree(s.layout, s.payload, s.complete, s.parsed.header.node_budget, true);
+      if (zt.result == RunResult::OverBudget) return Status(StatusCode::CorruptStream, "nmc: more tree nodes than declared");
+    } else {
+      NMC_ASSIGN_OR_RETURN(parsed, read_header(bytes));
+      payload_present = bytes.size() - parsed.header_bytes - parsed.header.connectivity_bytes;
+    }
+    const NmcHeader& h = parsed.header;
     StreamInfo info;
     info.version_major = h.version_major;
     info.version_minor = h.version_minor;
@@ -144,10 +158,10 @@ Result<StreamInfo> inspect(std::span<const std::uint8_t> bytes) {
     info.base_vertices = h.base_vertices;
     info.base_faces = h.base_faces;
     info.node_budget = h.node_budget;
-    const std::uint64_t fixed = s.parsed.header_bytes + h.connectivity_bytes;
+    const std::uint64_t fixed = parsed.header_bytes + h.connectivity_bytes;
     info.bytes_total = fixed + h.payload_bytes;
-    info.bytes_present = fixed + s.payload.size();
-    info.parts.header_bytes = s.parsed.header_bytes;
+    info.bytes_present = fixed + payload_present;
+    info.parts.header_bytes = parsed.header_bytes;
     info.parts.base_connectivity_bytes = h.connectivity_bytes;
     info.parts.payload_bytes = h.payload_bytes;
     info.parts.base_positions_bytes = zt.part_bytes[0];
@@ -157,5 +171,10 @@ Result<StreamInfo> inspect(std::span<const std::uint8_t> bytes) {
     return resource_limit("nmc: out of memory while inspecting");
   }
 }
+
+}  // namespace
+
+Result<StreamInfo> inspect(std::span<const std::uint8_t> bytes) { return inspect_impl(bytes, true); }
+Result<StreamInfo> inspect_header(std::span<const std::uint8_t> bytes) { return inspect_impl(bytes, false); }
 
 }  // namespace nmc

@@ -96,7 +96,11 @@ struct ZerotreeState {
   std::array<ComponentState, kComponents> comp;
   std::vector<std::uint32_t> base_value;  // 3 per base vertex: known bits
   std::vector<std::int8_t> base_plane;    // lowest known plane, base_bits when none
-  BitModel base_models[32];
+  // Base bit contexts by plane and by the previous vertex (decoding order,
+  // which follows the connectivity traversal, so it is usually a neighbour):
+  // 0 its known higher bits of this coordinate differ, 1/2 they agree and
+  // its bit at this plane is 0/1.
+  BitModel base_models[32][3];
   std::uint64_t total_nodes = 0;
 
   void init(ZerotreeLayout l) {
@@ -245,7 +249,12 @@ RunResult run_zerotree(ZerotreeState& s, Io& io) {
     if (n < s.layout.base_bits) {
       io.set_part(0);
       for (std::size_t i = 0; i < s.base_value.size(); ++i) {
-        const int bit = io.code(s.base_models[n], io.base_bit(i, n));
+        int context = 0;
+        if (i >= 3) {
+          const std::uint32_t prev = s.base_value[i - 3];
+          if ((prev >> (n + 1)) == (s.base_value[i] >> (n + 1))) context = 1 + static_cast<int>((prev >> n) & 1u);
+        }
+        const int bit = io.code(s.base_models[n][context], io.base_bit(i, n));
         if (io.stop()) return RunResult::Stopped;
         s.base_value[i] |= static_cast<std::uint32_t>(bit) << n;
         s.base_plane[i] = static_cast<std::int8_t>(n);

@@ -27,6 +27,7 @@
 #include "mesh/nrm_format.h"
 #include "mesh/semi_regular_mesh.h"
 #include "metric/point_triangle.h"
+#include "nmc/metric.h"
 #include "remesh/simplify.h"
 #include "wavelet/stencil.h"
 
@@ -46,6 +47,10 @@ inline Vec2 operator*(double s, Vec2 a) { return {s * a.x, s * a.y}; }
 inline double orient(Vec2 a, Vec2 b, Vec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
 
 constexpr double kStretchFactor = 2.0;
+// Automatic base size: candidates as multiples of sqrt(V), and the samples
+// per direction of the error that chooses among them.
+constexpr double kBaseSizeFactors[] = {0.2, 0.33, 0.5, 0.8};
+constexpr std::size_t kSelectionSamples = 100000;
 constexpr Vec2 kCorner[3] = {{0.0, 0.0}, {1.0, 0.0}, {0.5, 0.8660254037844386}};
 constexpr double kRefArea2 = 0.8660254037844386;  // orient() of the reference triangle
 
@@ -644,53 +649,97 @@ Status RemeshOptions::validate() const {
   return ok_status();
 }
 
+namespace {
+
+// One remesh with a given base size (0: the simplifier's default).
+Result<RemeshResult> remesh_with_base(const TriangleMesh& input, const CleanMesh& clean, const RemeshOptions& options,
+                                      std::size_t base_vertices) {
+  auto start = std::chrono::steady_clock::now();
+  SimplifyOptions simplify_options;
+  simplify_options.target_vertices = base_vertices;
+  NMC_ASSIGN_OR_RETURN(BaseDomain domain, simplify_to_base(clean.mesh, simplify_options));
+  RemeshResult result;
+  result.stats.seconds_simplify = elapsed(start);
+  result.stats.input_vertices = count_referenced_vertices(input);
+  result.stats.split_bowties = clean.split_bowties;
+  result.stats.base_vertices = domain.base.positions.size();
+  result.stats.base_faces = domain.base.triangles.size();
+  if (!options.quiet)
+    std::fprintf(stderr, "nmc: remesh: base mesh %zu vertices, %zu faces (%.2f s)\n", result.stats.base_vertices,
+                 result.stats.base_faces, result.stats.seconds_simplify);
+  start = std::chrono::steady_clock::now();
+  Result<SemiRegularMesh> hierarchy = SemiRegularMesh::from_base(domain.base);
+  if (!hierarchy.ok()) return internal_error("remesh: base mesh rejected: " + hierarchy.status().message());
+  SemiRegularMesh mesh = std::move(hierarchy).value();
+  std::vector<Vec3d> positions;
+  std::vector<char> non_normal;
+  {
+    Remesher remesher(clean.mesh, domain, mesh, options);
+    remesher.run(positions, non_normal, result.stats);
+    if (std::getenv("NMC_REMESH_DEBUG"))
+      std::fprintf(stderr, "remesh debug: no chart %zu, no hit %zu, hit unmapped %zu, hit outside %zu, bad children %zu\n",
+                   remesher.no_chart_, remesher.no_hit_, remesher.hit_unmapped_, remesher.hit_outside_,
+                   remesher.bad_children_);
+  }
+  const std::vector<std::uint32_t> old_to_new = mesh.canonicalize();
+  auto surface = std::make_shared<SemiRegularSurface>();
+  surface->positions = SemiRegularMesh::remap_positions(positions, old_to_new);
+  result.non_normal.assign(non_normal.size(), 0);
+  for (std::size_t v = 0; v < non_normal.size(); ++v) {
+    result.non_normal[old_to_new[v]] = non_normal[v];
+    result.stats.non_normal += non_normal[v] != 0;
+  }
+  surface->mesh = std::move(mesh);
+  surface->source_vertices = result.stats.input_vertices;
+  result.stats.vertices = surface->mesh.num_vertices();
+  result.stats.faces = surface->mesh.extract(surface->positions).triangles.size();
+  result.stats.seconds_refine = elapsed(start);
+  result.surface = std::move(surface);
+  return result;
+}
+
+}  // namespace
+
 Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOptions& options) {
   NMC_RETURN_IF_ERROR(options.validate());
   try {
-    auto start = std::chrono::steady_clock::now();
     NMC_ASSIGN_OR_RETURN(CleanMesh clean, clean_input(input));
-    SimplifyOptions simplify_options;
-    simplify_options.target_vertices = options.base_vertices;
-    if (!options.quiet) std::fprintf(stderr, "nmc: remesh: simplify %zu vertices\n", clean.mesh.positions.size());
-    NMC_ASSIGN_OR_RETURN(BaseDomain domain, simplify_to_base(clean.mesh, simplify_options));
-    RemeshResult result;
-    result.stats.seconds_simplify = elapsed(start);
-    result.stats.input_vertices = count_referenced_vertices(input);
-    result.stats.split_bowties = clean.split_bowties;
-    result.stats.base_vertices = domain.base.positions.size();
-    result.stats.base_faces = domain.base.triangles.size();
-    if (!options.quiet)
-      std::fprintf(stderr, "nmc: remesh: base mesh %zu vertices, %zu faces (%.2f s)\n", result.stats.base_vertices,
-                   result.stats.base_faces, result.stats.seconds_simplify);
-    start = std::chrono::steady_clock::now();
-    Result<SemiRegularMesh> hierarchy = SemiRegularMesh::from_base(domain.base);
-    if (!hierarchy.ok()) return internal_error("remesh: base mesh rejected: " + hierarchy.status().message());
-    SemiRegularMesh mesh = std::move(hierarchy).value();
-    std::vector<Vec3d> positions;
-    std::vector<char> non_normal;
-    {
-      Remesher remesher(clean.mesh, domain, mesh, options);
-      remesher.run(positions, non_normal, result.stats);
-      if (std::getenv("NMC_REMESH_DEBUG"))
-        std::fprintf(stderr, "remesh debug: no chart %zu, no hit %zu, hit unmapped %zu, hit outside %zu, bad children %zu\n",
-                     remesher.no_chart_, remesher.no_hit_, remesher.hit_unmapped_, remesher.hit_outside_,
-                     remesher.bad_children_);
+    if (!options.quiet) std::fprintf(stderr, "nmc: remesh: %zu vertices\n", clean.mesh.positions.size());
+    if (options.base_vertices != 0) return remesh_with_base(input, clean, options, options.base_vertices);
+    // Automatic base size: the quality of the result depends on it, and not
+    // monotonically (measured on the shared meshes: the best of these four
+    // is 2-6 dB above any fixed choice on some inputs), so remesh with each
+    // candidate and keep the one with the smallest error against the input.
+    const double root = std::sqrt(static_cast<double>(clean.mesh.positions.size()));
+    std::optional<RemeshResult> best;
+    double best_rms = std::numeric_limits<double>::infinity();
+    // The simplifier stops early where topology or shape forbid further
+    // collapses; a target at or below a base size already reached would give
+    // the same remesh again (the simplifier is deterministic), so skip it.
+    std::size_t reached = 0;
+    for (double factor : kBaseSizeFactors) {
+      const auto target = std::max<std::size_t>(4, static_cast<std::size_t>(factor * root));
+      if (target <= reached) continue;
+      NMC_ASSIGN_OR_RETURN(RemeshResult candidate, remesh_with_base(input, clean, options, target));
+      reached = candidate.stats.base_vertices;
+      MetricOptions metric;
+      metric.samples = kSelectionSamples;
+      NMC_ASSIGN_OR_RETURN(ErrorReport error,
+                           measure_error(input, candidate.surface->mesh.extract(candidate.surface->positions), metric));
+      if (!options.quiet)
+        std::fprintf(stderr, "nmc: remesh: base %zu: %.2f dB\n", candidate.stats.base_vertices, error.psnr_db());
+      const double seconds = candidate.stats.seconds_simplify + candidate.stats.seconds_refine;
+      const double spent = best ? best->stats.seconds_simplify + best->stats.seconds_refine : 0.0;
+      if (error.rms < best_rms) {
+        best_rms = error.rms;
+        best = std::move(candidate);
+        // Report the time of every candidate: it was all spent.
+        best->stats.seconds_refine += spent;
+      } else {
+        best->stats.seconds_refine += seconds;
+      }
     }
-    const std::vector<std::uint32_t> old_to_new = mesh.canonicalize();
-    auto surface = std::make_shared<SemiRegularSurface>();
-    surface->positions = SemiRegularMesh::remap_positions(positions, old_to_new);
-    result.non_normal.assign(non_normal.size(), 0);
-    for (std::size_t v = 0; v < non_normal.size(); ++v) {
-      result.non_normal[old_to_new[v]] = non_normal[v];
-      result.stats.non_normal += non_normal[v] != 0;
-    }
-    surface->mesh = std::move(mesh);
-    surface->source_vertices = result.stats.input_vertices;
-    result.stats.vertices = surface->mesh.num_vertices();
-    result.stats.faces = surface->mesh.extract(surface->positions).triangles.size();
-    result.stats.seconds_refine = elapsed(start);
-    result.surface = std::move(surface);
-    return result;
+    return std::move(*best);
   } catch (const std::bad_alloc&) {
     return resource_limit("remesh: out of memory");
   }

@@ -4,10 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <string>
 
 #include "coding/codec_encoder.h"
 #include "mesh/nrm_format.h"
 #include "nmc/codec.h"
+#include "nmc/io.h"
 #include "nmc/metric.h"
 #include "support/semi_regular_families.h"
 #include "wavelet/stencil.h"
@@ -255,6 +258,37 @@ TEST(Codec, EncoderCutMatchesDecoderCut) {
   EXPECT_TRUE(a.truncated);
   EXPECT_EQ(a.mesh.positions, b.mesh.positions);
   EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
+}
+
+// Writes the committed fuzz corpus (fuzz/corpus/decode_fuzz/) when run
+// explicitly:
+//   NMC_CORPUS_DIR=fuzz/corpus/decode_fuzz coding_test
+//     --gtest_also_run_disabled_tests --gtest_filter='*WriteDecodeFuzzCorpus'
+TEST(Codec, DISABLED_WriteDecodeFuzzCorpus) {
+  const char* dir = std::getenv("NMC_CORPUS_DIR");
+  ASSERT_NE(dir, nullptr);
+  struct Item {
+    const char* name;
+    TriangleMesh base;
+    int levels;
+    double fraction;
+    CodecTransform transform;
+    int bits;
+  };
+  const std::vector<Item> items = {
+      {"ico_butterfly_adaptive.nmc", make_icosahedron(), 2, 0.5, CodecTransform::Butterfly, 8},
+      {"torus_loop.nmc", make_torus(6, 3), 2, 1.0, CodecTransform::Loop, 8},
+      {"cylinder_boundary.nmc", make_open_cylinder(4, 1), 2, 0.7, CodecTransform::Butterfly, 10},
+      {"grid_boundary_loop.nmc", make_plane_grid(2), 3, 0.5, CodecTransform::Loop, 6},
+  };
+  for (const Item& item : items) {
+    SemiRegularSurface s = displaced_surface(item.base, item.levels, item.fraction, 0.05, 3);
+    EncodeOptions eo;
+    eo.transform = item.transform;
+    eo.quantization_bits = item.bits;
+    EncodedStream enc = encode(s, eo).value();
+    ASSERT_TRUE(write_file_atomic(std::string(dir) + "/" + item.name, enc.bytes).ok());
+  }
 }
 
 }  // namespace

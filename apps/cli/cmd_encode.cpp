@@ -1,0 +1,269 @@
+// nmc encode: a mesh (.ply, .obj, .off: remeshed first) or a semi-regular
+// remesh (.nrm) to a progressive .nmc stream, optionally cut to a byte
+// budget or to the shortest prefix that reaches a PSNR against the input.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "mesh/nrm_format.h"
+#include "nmc/codec.h"
+#include "nmc/io.h"
+#include "nmc/metric.h"
+#include "nmc/remesh.h"
+
+namespace nmc::cli {
+namespace {
+
+struct EncodeArgs {
+  std::string input, output, transform = "butterfly", remesh = "normal";
+  std::uint64_t max_bytes = 0;
+  double target_psnr = 0;
+  int quantization_bits = 20;
+  bool no_level_weighting = false;
+  RemeshOptions remesh_options;
+  std::size_t metric_samples = 200000;
+  bool json = false, quiet = false;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+bool ends_with(const std::string& s, const char* suffix) {
+  const std::string t(suffix);
+  return s.size() >= t.size() && s.compare(s.size() - t.size(), t.size(), t) == 0;
+}
+
+struct PrefixQuality {
+  std::uint64_t bytes = 0;
+  double psnr_db = 0, rms_rel = 0, max_rel = 0;
+};
+
+// The PSNR of the first `bytes` bytes of the stream, decoded as `nmc decode`
+// does by default, against the input.
+Result<PrefixQuality> measure_prefix(const std::vector<std::uint8_t>& stream, std::uint64_t bytes,
+                                     const TriangleMesh& input, std::size_t samples) {
+  DecodeOptions decode_options;
+  decode_options.max_bytes = bytes;
+  NMC_ASSIGN_OR_RETURN(DecodedMesh decoded, decode(stream, decode_options));
+  MetricOptions metric;
+  metric.samples = samples;
+  Result<ErrorReport> error = measure_error(input, decoded.mesh, metric);
+  // A prefix too short to place the base vertices decodes to a mesh without
+  // area: no quality at all, not an error.
+  if (!error.ok() && error.status().code() == StatusCode::InvalidMesh)
+    return PrefixQuality{bytes, -std::numeric_limits<double>::infinity(), 1.0, 1.0};
+  if (!error.ok()) return error.status();
+  return PrefixQuality{bytes, error->psnr_db(), error->rms_rel(), error->max_rel()};
+}
+
+// The shortest prefix reaching `target` dB: bisection over byte counts
+// between the smallest decodable prefix (header and base) and the whole
+// stream. The curve is monotone up to sampling noise (tested), so bisection
+// finds the crossing; the result is measured again to report it.
+Result<PrefixQuality> shortest_prefix_for_psnr(const std::vector<std::uint8_t>& stream, std::uint64_t minimum,
+                                               const TriangleMesh& input, double target, std::size_t samples,
+                                               const Progress& progress) {
+  NMC_ASSIGN_OR_RETURN(PrefixQuality whole, measure_prefix(stream, stream.size(), input, samples));
+  if (whole.psnr_db < target) {
+    progress.stage("encode: the whole stream reaches " + std::to_string(whole.psnr_db) + " dB, below the target");
+    return whole;
+  }
+  std::uint64_t lo = minimum, hi = stream.size();  // invariant: hi reaches the target
+  PrefixQuality best = whole;
+  NMC_ASSIGN_OR_RETURN(PrefixQuality first, measure_prefix(stream, lo, input, samples));
+  if (first.psnr_db >= target) return first;
+  while (hi - lo > std::max<std::uint64_t>(1, hi / 200)) {  // within 0.5% of the shortest
+    const std::uint64_t mid = lo + (hi - lo) / 2;
+    NMC_ASSIGN_OR_RETURN(PrefixQuality q, measure_prefix(stream, mid, input, samples));
+    progress.stage("encode: target search: " + std::to_string(mid) + " bytes: " + std::to_string(q.psnr_db) + " dB");
+    if (q.psnr_db >= target) {
+      hi = mid;
+      best = q;
+    } else {
+      lo = mid;
+    }
+  }
+  return best;
+}
+
+int run_encode(const EncodeArgs& args, bool target_given) {
+  const auto start = std::chrono::steady_clock::now();
+  Progress progress{args.quiet};
+  EncodeOptions options;
+  if (args.transform == "butterfly") options.transform = CodecTransform::Butterfly;
+  else if (args.transform == "loop") options.transform = CodecTransform::Loop;
+  else return report_error(invalid_argument("--transform must be butterfly or loop"));
+  if (args.remesh != "normal" && args.remesh != "parametric")
+    return report_error(invalid_argument("--remesh must be normal or parametric"));
+  if (target_given && args.max_bytes != 0)
+    return report_error(invalid_argument("give --max-bytes or --target-psnr, not both"));
+  if (target_given && !(std::isfinite(args.target_psnr) && args.target_psnr > 0))
+    return report_error(invalid_argument("--target-psnr must be a positive number of dB"));
+  options.quantization_bits = args.quantization_bits;
+  options.level_weighting = !args.no_level_weighting;
+  Status valid = options.validate();
+  if (!valid.ok()) return report_error(valid);
+  if (!ends_with(args.output, ".nmc")) return report_error(invalid_argument("the output must be a .nmc file"));
+
+  Result<std::vector<std::uint8_t>> bytes = read_file_bytes(args.input);
+  if (!bytes.ok()) return report_error(bytes.status());
+  nlohmann::json seconds = nlohmann::json::object();
+  nlohmann::json remesh_report;
+  std::optional<TriangleMesh> input_mesh;  // the reference for --target-psnr
+  std::shared_ptr<SemiRegularSurface> surface;
+  if (looks_like_nrm(*bytes)) {
+    if (target_given) return report_error(invalid_argument("--target-psnr needs the original mesh as input, not a .nrm"));
+    Result<SemiRegularSurface> parsed = parse_nrm(*bytes);
+    if (!parsed.ok()) return report_error(parsed.status().with_prefix(args.input));
+    surface = std::make_shared<SemiRegularSurface>(std::move(parsed).value());
+  } else {
+    auto stage_start = std::chrono::steady_clock::now();
+    Result<TriangleMesh> mesh = read_mesh(args.input);
+    if (!mesh.ok()) return report_error(mesh.status());
+    seconds["read"] = seconds_since(stage_start);
+    RemeshOptions remesh_options = args.remesh_options;
+    remesh_options.quiet = args.quiet;
+    remesh_options.pierce = args.remesh == "normal";
+    Status remesh_valid = remesh_options.validate();
+    if (!remesh_valid.ok()) return report_error(remesh_valid);
+    stage_start = std::chrono::steady_clock::now();
+    Result<RemeshResult> remeshed = normal_remesh(*mesh, remesh_options);
+    if (!remeshed.ok()) return report_error(remeshed.status().with_prefix(args.input));
+    seconds["remesh"] = seconds_since(stage_start);
+    const RemeshStats& s = remeshed->stats;
+    const double odd = static_cast<double>(s.vertices - s.base_vertices);
+    remesh_report = {{"mode", args.remesh},
+                     {"base_vertices", s.base_vertices},
+                     {"base_faces", s.base_faces},
+                     {"levels", s.levels},
+                     {"vertices", s.vertices},
+                     {"faces", s.faces},
+                     {"non_normal", s.non_normal},
+                     {"non_normal_fraction", odd > 0 ? static_cast<double>(s.non_normal) / odd : 0.0},
+                     {"split_bowties", s.split_bowties},
+                     {"folded_faces", s.folded_faces},
+                     {"seconds", {{"simplify", s.seconds_simplify}, {"refine", s.seconds_refine}}}};
+    surface = remeshed->surface;
+    input_mesh = std::move(mesh).value();
+  }
+
+  auto stage_start = std::chrono::steady_clock::now();
+  progress.stage("encode: coding " + std::to_string(surface->mesh.num_vertices()) + " vertices");
+  Result<EncodedStream> stream = encode(*surface, options);
+  if (!stream.ok()) return report_error(stream.status().with_prefix(args.input));
+  seconds["code"] = seconds_since(stage_start);
+
+  std::optional<PrefixQuality> reached;
+  std::uint64_t cut = args.max_bytes;
+  if (target_given) {
+    stage_start = std::chrono::steady_clock::now();
+    const std::uint64_t minimum = stream->parts.header_bytes + stream->parts.base_connectivity_bytes + 1;
+    Result<PrefixQuality> q = shortest_prefix_for_psnr(stream->bytes, minimum, *input_mesh, args.target_psnr,
+                                                       args.metric_samples, progress);
+    if (!q.ok()) return report_error(q.status().with_prefix(args.input));
+    reached = *q;
+    if (q->bytes < stream->bytes.size()) cut = q->bytes;
+    seconds["target_search"] = seconds_since(stage_start);
+  }
+  if (cut != 0 && cut < stream->bytes.size()) {
+    // The encoder's cut writes the same symbols as a decoder's prefix of
+    // `cut` bytes, with the header saying so (docs/FORMAT.md §2).
+    options.max_bytes = cut;
+    stage_start = std::chrono::steady_clock::now();
+    Result<EncodedStream> shorter = encode(*surface, options);
+    if (!shorter.ok()) return report_error(shorter.status().with_prefix(args.input));
+    stream = std::move(shorter);
+    seconds["cut"] = seconds_since(stage_start);
+  }
+  Status written = write_file_atomic(args.output, stream->bytes);
+  if (!written.ok()) return report_write_error(written);
+  seconds["total"] = seconds_since(start);
+  // Rate denominator: the referenced vertices of the original mesh; when a
+  // .nrm does not know it, the hierarchy's vertices.
+  const bool from_source = stream->source_vertices != 0;
+  const double denominator = static_cast<double>(from_source ? stream->source_vertices : stream->hierarchy_vertices);
+  const double bpv = 8.0 * static_cast<double>(stream->bytes.size()) / denominator;
+  progress.stage("encode: wrote " + args.output + " (" + std::to_string(stream->bytes.size()) + " bytes, " +
+                 std::to_string(bpv) + " bits per " + (from_source ? "input" : "hierarchy") + " vertex" +
+                 (reached ? ", " + std::to_string(reached->psnr_db) + " dB" : std::string()) + ")");
+  if (args.json) {
+    nlohmann::json report = {{"input", args.input},
+                             {"output", args.output},
+                             {"bytes", stream->bytes.size()},
+                             {"bpv", json_number(bpv)},
+                             {"bpv_denominator", from_source ? "input_vertices" : "hierarchy_vertices"},
+                             {"input_vertices", from_source ? stream->source_vertices : stream->hierarchy_vertices},
+                             {"hierarchy_vertices", stream->hierarchy_vertices},
+                             {"base_vertices", stream->base_vertices},
+                             {"base_faces", stream->base_faces},
+                             {"levels", stream->levels},
+                             {"coefficients", stream->coefficients},
+                             {"transform", args.transform},
+                             {"parts",
+                              {{"header", stream->parts.header_bytes},
+                               {"base_connectivity", stream->parts.base_connectivity_bytes},
+                               {"payload", stream->parts.payload_bytes},
+                               {"base_positions", stream->parts.base_positions_bytes},
+                               {"normal", stream->parts.component_bytes[0]},
+                               {"tangent1", stream->parts.component_bytes[1]},
+                               {"tangent2", stream->parts.component_bytes[2]}}},
+                             {"seconds", seconds}};
+    if (!remesh_report.is_null()) report["remesh"] = remesh_report;
+    if (reached)
+      report["target"] = {{"psnr_db", args.target_psnr},
+                          {"reached_psnr_db", json_number(reached->psnr_db)},
+                          {"rms_rel", reached->rms_rel},
+                          {"max_rel", reached->max_rel},
+                          {"metric_samples", args.metric_samples}};
+    print_json(report);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Runner add_encode_command(CLI::App& app) {
+  auto args = std::make_shared<EncodeArgs>();
+  app.add_option("input", args->input, "A mesh (.ply, .obj, .off; remeshed first) or a remesh (.nrm)")->required();
+  app.add_option("-o,--output", args->output, "The .nmc stream to write")->required();
+  app.add_option("--transform", args->transform, "Wavelet: butterfly | loop")->capture_default_str();
+  app.add_option("--max-bytes", args->max_bytes, "Cut the stream to at most this many bytes (0: no cut)");
+  CLI::Option* target = app.add_option(
+      "--target-psnr", args->target_psnr,
+      "Cut the stream to the shortest prefix whose decoded mesh reaches P dB against the input (measured)");
+  app.add_option("--quantization-bits", args->quantization_bits, "Bits per base coordinate, [4, 24]")
+      ->capture_default_str();
+  app.add_flag("--no-level-weighting", args->no_level_weighting, "Code details without the 2^-level weights");
+  app.add_option("--remesh", args->remesh,
+                 "normal (piercing) | parametric (every new vertex at its parametric midpoint)")
+      ->capture_default_str();
+  app.add_option("--base-vertices", args->remesh_options.base_vertices, "Remesh: base mesh size (0: automatic)")
+      ->check(CLI::Range(std::size_t{0}, std::size_t{1} << 24))
+      ->capture_default_str();
+  app.add_option("--levels", args->remesh_options.levels, "Remesh: maximum refinement depth")
+      ->check(CLI::Range(1, 12))
+      ->capture_default_str();
+  app.add_option("--max-error", args->remesh_options.max_error,
+                 "Remesh: stop refining faces below this error (relative to the diagonal)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--max-vertices", args->remesh_options.max_vertices,
+                 "Remesh: vertex budget (0: the input's vertex count)")
+      ->capture_default_str();
+  app.add_option("--metric-samples", args->metric_samples, "Samples per direction for --target-psnr")
+      ->check(CLI::Range(std::size_t{1000}, std::size_t{1} << 26))
+      ->capture_default_str();
+  app.add_flag("--json", args->json, "Print a JSON report on stdout");
+  app.add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  return [args, target] { return run_encode(*args, target->count() > 0); };
+}
+
+}  // namespace nmc::cli

@@ -1,0 +1,125 @@
+// Codec speed and decoder memory on a ~100K-vertex hierarchy: a 192-face
+// torus refined 5 levels (98K vertices), odd vertices projected to the
+// smooth torus (realistic, mostly normal details).
+// - BM_Encode: encode() as a whole; BM_ForwardTransform: its wavelet
+//   analysis; coding alone = the difference (coefficients/s counters).
+// - BM_Decode: decode() of the whole stream (zerotree + inverse transform +
+//   extraction, no flatness pass): output vertices/s, and the peak heap
+//   bytes per output vertex (global operator new tracking).
+#include <benchmark/benchmark.h>
+
+#include <malloc.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <memory>
+#include <new>
+
+#include "mesh/nrm_format.h"
+#include "nmc/codec.h"
+#include "nmc/generate.h"
+#include "wavelet/wavelet.h"
+
+namespace {
+std::atomic<std::size_t> g_heap{0}, g_peak{0};
+}  // namespace
+
+// The replacement operators below pair new with malloc and delete with free,
+// which is correct; GCC 12 cannot see through the replacement and warns.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
+void* operator new(std::size_t size) {
+  void* p = std::malloc(size == 0 ? 1 : size);
+  if (p == nullptr) throw std::bad_alloc();
+  const std::size_t now = g_heap.fetch_add(malloc_usable_size(p)) + malloc_usable_size(p);
+  std::size_t peak = g_peak.load();
+  while (now > peak && !g_peak.compare_exchange_weak(peak, now)) {
+  }
+  return p;
+}
+void operator delete(void* p) noexcept {
+  if (p == nullptr) return;
+  g_heap.fetch_sub(malloc_usable_size(p));
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
+
+namespace nmc {
+namespace {
+
+struct Fixture {
+  SemiRegularSurface surface;
+  EncodedStream stream;
+};
+
+Fixture& fixture() {
+  static std::unique_ptr<Fixture> f;
+  if (!f) {
+    f = std::make_unique<Fixture>();
+    const TriangleMesh base = make_torus(16, 6);
+    f->surface.mesh = SemiRegularMesh::from_base(base).value();
+    f->surface.mesh.split_uniformly(5);
+    f->surface.mesh.canonicalize();
+    WaveletCoefficients zero;
+    zero.scale = base.positions;
+    zero.details.assign(f->surface.mesh.num_vertices() - f->surface.mesh.num_base_vertices(), Vec3d{});
+    f->surface.positions = inverse_transform(f->surface.mesh, zero, WaveletTransform::Butterfly);
+    for (std::size_t v = f->surface.mesh.num_base_vertices(); v < f->surface.positions.size(); ++v) {
+      Vec3d& p = f->surface.positions[v];
+      const Vec3d centre = Vec3d{p.x, p.y, 0} / norm(Vec3d{p.x, p.y, 0});
+      const Vec3d d = p - centre;
+      p = centre + 0.35 * d / norm(d);
+    }
+    f->surface.source_vertices = f->surface.mesh.num_vertices();
+    f->stream = encode(f->surface, {}).value();
+  }
+  return *f;
+}
+
+void BM_Encode(benchmark::State& state) {
+  Fixture& f = fixture();
+  for (auto _ : state) benchmark::DoNotOptimize(encode(f.surface, {}));
+  state.counters["coefficients"] = static_cast<double>(f.stream.coefficients);
+  state.counters["coeff/s"] =
+      benchmark::Counter(static_cast<double>(f.stream.coefficients), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["bytes"] = static_cast<double>(f.stream.bytes.size());
+}
+BENCHMARK(BM_Encode)->Unit(benchmark::kMillisecond);
+
+void BM_ForwardTransform(benchmark::State& state) {
+  Fixture& f = fixture();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(forward_transform(f.surface.mesh, f.surface.positions, WaveletTransform::Butterfly));
+}
+BENCHMARK(BM_ForwardTransform)->Unit(benchmark::kMillisecond);
+
+void BM_Decode(benchmark::State& state) {
+  Fixture& f = fixture();
+  DecodeOptions options;
+  options.flatness = 0;
+  std::size_t vertices = 0;
+  double peak_per_vertex = 0;
+  for (auto _ : state) {
+    const std::size_t before = g_heap.load();
+    g_peak.store(before);
+    Result<DecodedMesh> mesh = decode(f.stream.bytes, options);
+    if (!mesh.ok()) {
+      state.SkipWithError(mesh.status().message().c_str());
+      return;
+    }
+    vertices = mesh->mesh.positions.size();
+    peak_per_vertex = static_cast<double>(g_peak.load() - before) / static_cast<double>(vertices);
+    benchmark::DoNotOptimize(mesh);
+  }
+  state.counters["vertices"] = static_cast<double>(vertices);
+  state.counters["vertices/s"] = benchmark::Counter(static_cast<double>(vertices), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["peak_B_per_vertex"] = peak_per_vertex;
+}
+BENCHMARK(BM_Decode)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace nmc
+
+BENCHMARK_MAIN();

@@ -1,0 +1,150 @@
+// End to end through the command line: a mesh in, `nmc encode` (remesh,
+// transform, zerotree coding), `nmc decode` of prefixes, `nmc metric`
+// against the input. Per transform, on the generated molecule and on a
+// shared mesh (skipped with a message when ../shared is absent).
+//
+// Floors are the measured figures (Release, 2026-12-16) minus 2-3 dB, so a
+// regression of the remesher or the coder fails the test while the
+// run-to-run noise of the metric's sampling (< 0.1 dB) does not.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "support/test_support.h"
+
+namespace nmc {
+namespace {
+
+using test::run_command;
+namespace fs = std::filesystem;
+
+std::string nmc_cmd(const std::string& args) { return "'" + test::cli_path() + "' " + args; }
+
+nlohmann::json run_json(const std::string& args) {
+  test::CommandResult r = run_command(nmc_cmd(args));
+  EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.err;
+  return nlohmann::json::parse(r.out, nullptr, /*allow_exceptions=*/false);
+}
+
+// PSNR of a decoded file against the input (50K samples per direction: the
+// sampling noise is a few hundredths of a dB).
+double psnr_of(const std::string& reference, const std::string& decoded) {
+  nlohmann::json j = run_json("metric -q --json --samples 50000 '" + reference + "' '" + decoded + "'");
+  if (j.is_discarded() || !j.contains("psnr_db") || !j["psnr_db"].is_number()) return -1;
+  return j["psnr_db"].get<double>();
+}
+
+struct Case {
+  std::string transform;
+  double floor_db[3];  // at 1, 2 and 4 bits per input vertex
+};
+
+// Encodes `input`, decodes at 1, 2 and 4 bpv: PSNR strictly increasing
+// (beyond the sampling noise) and above the floors.
+void check_rate_distortion(const std::string& input, const std::string& extra, const Case& c) {
+  std::string dir = test::make_temp_dir();
+  const std::string stream = dir + "/x.nmc";
+  nlohmann::json e = run_json("encode -q --json --transform " + c.transform + " " + extra + " '" + input + "' -o " +
+                              stream);
+  ASSERT_FALSE(e.is_discarded());
+  for (const char* key : {"bytes", "bpv", "input_vertices", "base_vertices", "levels", "seconds", "remesh"})
+    EXPECT_TRUE(e.contains(key)) << key;
+  EXPECT_EQ(e["bytes"].get<std::uint64_t>(), fs::file_size(stream));
+  double previous = -1;
+  const double bpvs[3] = {1, 2, 4};
+  for (int i = 0; i < 3; ++i) {
+    const std::string out = dir + "/d" + std::to_string(i) + ".ply";
+    nlohmann::json d = run_json("decode -q --json --bpv " + std::to_string(bpvs[i]) + " " + stream + " -o " + out);
+    ASSERT_FALSE(d.is_discarded());
+    // --bpv counts bits per input (referenced) vertex, rounded up to a byte.
+    const double used_bits = 8.0 * d["bytes_used"].get<double>();
+    EXPECT_LE(used_bits, bpvs[i] * e["input_vertices"].get<double>() + 8.0);
+    const double psnr = psnr_of(input, out);
+    EXPECT_GE(psnr, c.floor_db[i]) << c.transform << " at " << bpvs[i] << " bpv";
+    EXPECT_GT(psnr, previous + 0.5) << c.transform << " at " << bpvs[i] << " bpv";
+    previous = psnr;
+  }
+}
+
+std::string molecule(const std::string& dir) {
+  const std::string path = dir + "/m.ply";
+  EXPECT_EQ(run_command(nmc_cmd("generate molecule -q --resolution 32 -o " + path)).exit_code, 0);
+  return path;
+}
+
+std::string shared_mesh(const char* name) {
+  const std::string path = test::shared_mesh_path(name);
+  return !path.empty() && fs::exists(path) ? path : std::string();
+}
+
+// Measured: Butterfly 40.5 / 46.7 / 51.1 dB, Loop 38.5 / 44.7 / 49.7 dB.
+TEST(EndToEnd, MoleculeButterfly) {
+  check_rate_distortion(molecule(test::make_temp_dir()), "", {"butterfly", {37.5, 43.5, 48.0}});
+}
+TEST(EndToEnd, MoleculeLoop) {
+  check_rate_distortion(molecule(test::make_temp_dir()), "", {"loop", {35.5, 41.5, 46.5}});
+}
+
+// Measured (base 58, the automatic choice): Butterfly 53.4 / 59.3 / 62.1 dB,
+// Loop 49.7 / 54.8 / 58.3 dB.
+TEST(EndToEnd, SharedMaxPlanckButterfly) {
+  const std::string path = shared_mesh("max-planck-5k.off");
+  if (path.empty()) GTEST_SKIP() << "../shared/data/meshes/max-planck-5k.off absent: shared-mesh test skipped";
+  check_rate_distortion(path, "--base-vertices 58", {"butterfly", {50.5, 56.5, 59.5}});
+}
+TEST(EndToEnd, SharedMaxPlanckLoop) {
+  const std::string path = shared_mesh("max-planck-5k.off");
+  if (path.empty()) GTEST_SKIP() << "../shared/data/meshes/max-planck-5k.off absent: shared-mesh test skipped";
+  check_rate_distortion(path, "--base-vertices 58", {"loop", {47.0, 52.0, 55.5}});
+}
+
+// --max-bytes never exceeds its budget, and the cut stream decodes to the
+// same mesh as the same prefix of the whole stream.
+TEST(EndToEnd, MaxBytesIsABudget) {
+  std::string dir = test::make_temp_dir();
+  const std::string input = molecule(dir);
+  ASSERT_EQ(run_command(nmc_cmd("remesh -q " + input + " -o " + dir + "/m.nrm")).exit_code, 0);
+  nlohmann::json whole = run_json("encode -q --json " + dir + "/m.nrm -o " + dir + "/whole.nmc");
+  for (std::uint64_t budget : {1500, 4000, 9000}) {
+    const std::string cut = dir + "/cut" + std::to_string(budget) + ".nmc";
+    nlohmann::json j = run_json("encode -q --json --max-bytes " + std::to_string(budget) + " " + dir + "/m.nrm -o " + cut);
+    ASSERT_FALSE(j.is_discarded());
+    EXPECT_LE(j["bytes"].get<std::uint64_t>(), budget);
+    EXPECT_LE(fs::file_size(cut), budget);
+    EXPECT_GE(fs::file_size(cut), budget - budget / 100) << "the budget should be nearly used";
+    ASSERT_EQ(run_command(nmc_cmd("decode -q " + cut + " -o " + dir + "/a.ply")).exit_code, 0);
+    ASSERT_EQ(run_command(nmc_cmd("decode -q --max-bytes " + std::to_string(fs::file_size(cut)) + " " + dir +
+                                  "/whole.nmc -o " + dir + "/b.ply"))
+                  .exit_code,
+              0);
+    EXPECT_EQ(test::read_file_bytes(dir + "/a.ply"), test::read_file_bytes(dir + "/b.ply")) << budget;
+  }
+  // A budget below the header and base is refused, and writes nothing.
+  test::CommandResult r = run_command(nmc_cmd("encode -q --max-bytes 20 " + dir + "/m.nrm -o " + dir + "/tiny.nmc"));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/tiny.nmc"));
+}
+
+// --target-psnr cuts the stream where the decoded mesh reaches the target:
+// within 0.5 dB of it, measured independently.
+TEST(EndToEnd, TargetPsnrIsReachedWithinHalfADecibel) {
+  std::string dir = test::make_temp_dir();
+  const std::string input = molecule(dir);
+  for (double target : {42.0, 48.0}) {
+    const std::string out = dir + "/t.nmc";
+    nlohmann::json j = run_json("encode -q --json --metric-samples 50000 --target-psnr " + std::to_string(target) +
+                                " " + input + " -o " + out);
+    ASSERT_FALSE(j.is_discarded());
+    ASSERT_TRUE(j.contains("target"));
+    ASSERT_EQ(run_command(nmc_cmd("decode -q " + out + " -o " + dir + "/t.ply")).exit_code, 0);
+    const double psnr = psnr_of(input, dir + "/t.ply");
+    EXPECT_NEAR(psnr, target, 0.5) << "target " << target << ", bytes " << j["bytes"];
+  }
+}
+
+}  // namespace
+}  // namespace nmc
