@@ -26,6 +26,7 @@
 
 #include "mesh/nrm_format.h"
 #include "mesh/semi_regular_mesh.h"
+#include "metric/distance.h"
 #include "metric/point_triangle.h"
 #include "nmc/metric.h"
 #include "remesh/simplify.h"
@@ -47,6 +48,12 @@ inline Vec2 operator*(double s, Vec2 a) { return {s * a.x, s * a.y}; }
 inline double orient(Vec2 a, Vec2 b, Vec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
 
 constexpr double kStretchFactor = 2.0;
+// A fallback vertex farther than this times its parent edge's length from
+// its Butterfly prediction is moved to the nearest hit (see place()) ...
+constexpr double kMaxDetailRatio = 1.0;
+// ... provided the line through the prediction meets the surface within this
+// times the edge length.
+constexpr double kMaxHitRatio = 0.5;
 // Automatic base size: candidates as multiples of sqrt(V), and the samples
 // per direction of the error that chooses among them.
 constexpr double kBaseSizeFactors[] = {0.2, 0.33, 0.5, 0.8};
@@ -316,7 +323,24 @@ bool intersect_line(Vec3d o, Vec3d d, Vec3d a, Vec3d b, Vec3d c, double& t, std:
 class Remesher {
  public:
   Remesher(const TriangleMesh& input, const BaseDomain& domain, SemiRegularMesh& mesh, const RemeshOptions& options)
-      : in_(input), domain_(domain), mesh_(mesh), options_(options), charts_(mesh), rays_(input) {}
+      : in_(input), domain_(domain), mesh_(mesh), options_(options), charts_(mesh), rays_(input) {
+    // Nearest-surface queries want coordinates within [-1, 1]: scale by a
+    // power of two (exact).
+    double extent = 0;
+    for (const Vec3d& p : input.positions) extent = std::max({extent, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+    nearest_scale_ = extent > 0 ? std::ldexp(1.0, -std::ilogb(extent) - 1) : 1.0;
+    TriangleMesh scaled = input;
+    for (Vec3d& p : scaled.positions) p = nearest_scale_ * p;
+    Result<std::unique_ptr<detail::NearestTriangleQuery>> query = detail::NearestTriangleQuery::build(scaled, 1);
+    if (query.ok()) nearest_ = std::move(query).value();
+  }
+
+  // Distance from p to the input surface (+infinity without a query).
+  double surface_distance(Vec3d p) const {
+    if (!nearest_) return kInfinity;
+    std::uint32_t hint = kNoIndex;
+    return std::sqrt(nearest_->squared_distance(nearest_scale_ * p, hint)) / nearest_scale_;
+  }
 
   void run(std::vector<Vec3d>& positions, std::vector<char>& non_normal, RemeshStats& stats);
 
@@ -358,6 +382,8 @@ class Remesher {
   const RemeshOptions& options_;
   Charts charts_;
   RayCaster rays_;
+  std::unique_ptr<detail::NearestTriangleQuery> nearest_;
+  double nearest_scale_ = 1.0;
   std::vector<Vec3d>* positions_ = nullptr;
   std::vector<char>* non_normal_ = nullptr;
   std::vector<BaseParam> vparam_;
@@ -369,7 +395,7 @@ class Remesher {
 
  public:
   // Diagnostics (NMC_REMESH_DEBUG=1 prints them).
-  std::size_t no_chart_ = 0, no_hit_ = 0, hit_outside_ = 0, hit_unmapped_ = 0, bad_children_ = 0;
+  std::size_t no_chart_ = 0, no_hit_ = 0, hit_outside_ = 0, hit_unmapped_ = 0, bad_children_ = 0, kept_prediction_ = 0;
 };
 
 // The surface point whose parameter is q (chart of base_face): the input
@@ -418,9 +444,12 @@ void Remesher::place(std::uint32_t v) {
   if (o.valid()) pd = vertex_in_chart(base_face, mesh_.corners(level, o.face)[next3(next3(o.k))]);
   const bool chart_ok = pa && pb && pc && (!o.valid() || pd);
   if (!chart_ok) ++no_chart_;
+  std::optional<double> nearest_hit;  // line parameter of the nearest hit, accepted or not
+  Vec3d line_normal{};
   if (options_.pierce && chart_ok) {
     const Vec3d s = butterfly_predict(mesh_, level, e, pos, scratch_);
     const Frame frame = local_frame(mesh_, level, e, pos);
+    line_normal = frame.n;
     const double reach = 2.0 * norm(pos[b] - pos[a]);
     rays_.hits(s, frame.n, reach, 4, hits_);
     if (hits_.empty()) ++no_hit_;
@@ -432,6 +461,7 @@ void Remesher::place(std::uint32_t v) {
       double tt = 0;
       std::array<double, 3> w{};
       if (!intersect_line(s, frame.n, in_.positions[t[0]], in_.positions[t[1]], in_.positions[t[2]], tt, w)) continue;
+      if (!nearest_hit || std::abs(tt) < std::abs(*nearest_hit)) nearest_hit = tt;
       for (double& x : w) x = std::clamp(x, 0.0, 1.0);
       double sw = w[0] + w[1] + w[2];
       // Hits are located through one unfolding at most: the two-step chart
@@ -459,6 +489,28 @@ void Remesher::place(std::uint32_t v) {
   (*non_normal_)[v] = 1;
   if (pa && pb) {
     pos[v] = surface_at(base_face, 0.5 * (*pa + *pb), vparam_[v]);
+    // Where the parameterization is badly compressed, that point can lie
+    // far from the prediction (measured on the dinosaur: level-5 details of
+    // 9% of the diagonal, several vertices crowding one spot). Such a detail
+    // costs many bits and, decoded before the coarser details it relies on,
+    // makes a spike. When the line through the prediction meets the surface
+    // close by (a hit refused only because its parameter left the diamond),
+    // take that hit instead: on the surface, with a small normal detail; the
+    // parameter stays the midpoint's, so the vertex still counts as non-normal.
+    // Without such a hit, keep the prediction itself (zero detail) if it is
+    // as close to the surface: the vertex leaves the surface by that much,
+    // and its children, pierced from a sound prediction, bring it back.
+    const double length = norm(pos[b] - pos[a]);
+    const Vec3d s = butterfly_predict(mesh_, level, e, pos, scratch_);
+    if (norm(pos[v] - s) > kMaxDetailRatio * length) {
+      if (nearest_hit && std::abs(*nearest_hit) <= kMaxHitRatio * length) {
+        pos[v] = s + *nearest_hit * line_normal;
+        ++kept_prediction_;
+      } else if (surface_distance(s) <= kMaxHitRatio * length) {
+        pos[v] = s;
+        ++kept_prediction_;
+      }
+    }
   } else {
     pos[v] = 0.5 * (pos[a] + pos[b]);
     vparam_[v] = vparam_[a];
@@ -677,9 +729,10 @@ Result<RemeshResult> remesh_with_base(const TriangleMesh& input, const CleanMesh
     Remesher remesher(clean.mesh, domain, mesh, options);
     remesher.run(positions, non_normal, result.stats);
     if (std::getenv("NMC_REMESH_DEBUG"))
-      std::fprintf(stderr, "remesh debug: no chart %zu, no hit %zu, hit unmapped %zu, hit outside %zu, bad children %zu\n",
+      std::fprintf(stderr, "remesh debug: no chart %zu, no hit %zu, hit unmapped %zu, hit outside %zu, bad children %zu, "
+                   "kept prediction %zu\n",
                    remesher.no_chart_, remesher.no_hit_, remesher.hit_unmapped_, remesher.hit_outside_,
-                   remesher.bad_children_);
+                   remesher.bad_children_, remesher.kept_prediction_);
   }
   const std::vector<std::uint32_t> old_to_new = mesh.canonicalize();
   auto surface = std::make_shared<SemiRegularSurface>();
