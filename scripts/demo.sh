@@ -1,28 +1,29 @@
 #!/usr/bin/env bash
-# The main job (make demo): what the pipeline can do so far, on the embedded
-# default mesh. Usage: scripts/demo.sh NMC_BINARY OUT_DIR
+# The main job (make demo): compress the embedded default mesh (the generated
+# molecule), decode prefixes of the stream, and print the rate-distortion
+# table of nmc (Butterfly and Loop) against Draco.
+# Usage: scripts/demo.sh NMC_BINARY OUT_DIR
 set -euo pipefail
 nmc=${1:-build/bin/nmc}
 out=${2:-build/demo}
 mkdir -p "$out"
-echo "== nmc generate molecule"
-"$nmc" generate molecule -o "$out/molecule.ply"
-echo
-echo "== nmc info"
+echo "== nmc generate molecule (an iso-surface we own: genus 1, irregular triangles)"
+"$nmc" generate molecule -q -o "$out/molecule.ply"
 "$nmc" info "$out/molecule.ply"
 echo
-echo "== a perturbed copy (each vertex moved by 1e-4 of the diagonal) and a re-tessellation"
-"$nmc" generate molecule --noise 1e-4 -q -o "$out/molecule-noisy.ply"
-"$nmc" generate molecule --resolution 40 -q -o "$out/molecule-coarse.ply"
+echo "== nmc encode molecule.ply -o molecule.nmc (normal remesh, Butterfly wavelets, zerotrees)"
+"$nmc" encode "$out/molecule.ply" -o "$out/molecule.nmc"
+"$nmc" info "$out/molecule.nmc"
 echo
-echo "== nmc metric molecule.ply molecule-noisy.ply"
-"$nmc" metric "$out/molecule.ply" "$out/molecule-noisy.ply"
+echo "== progressive decoding: the first 1, 2 and 4 bits per input vertex of the same file"
+for bpv in 1 2 4; do
+  "$nmc" decode -q --bpv "$bpv" "$out/molecule.nmc" -o "$out/molecule-$bpv-bpv.ply" 2>/dev/null
+  printf "  %s bpv: " "$bpv"
+  "$nmc" metric -q --json --samples 300000 "$out/molecule.ply" "$out/molecule-$bpv-bpv.ply" |
+    sed -n 's/.*"psnr_db": \([0-9.]*\).*/PSNR \1 dB/p'
+done
 echo
-echo "== nmc metric molecule.ply molecule-coarse.ply"
-"$nmc" metric "$out/molecule.ply" "$out/molecule-coarse.ply"
+echo "== nmc rd molecule.ply (nmc Butterfly and Loop against Draco at -qp 6..16)"
+"$nmc" rd "$out/molecule.ply" -o "$out/rd" --peers draco
 echo
-echo "== nmc remesh molecule.ply -o molecule.nrm (normal remesh, about as many vertices as the input)"
-"$nmc" remesh "$out/molecule.ply" -o "$out/molecule.nrm"
-"$nmc" info "$out/molecule.nrm"
-echo
-echo "demo: outputs in $out; the CLI is at build/bin/nmc"
+echo "demo: outputs in $out (rate-distortion table $out/rd/rd.csv, plot $out/rd/rd.svg); the CLI is at build/bin/nmc"

@@ -23,9 +23,13 @@ foreach(module core io mesh metric wavelet remesh coding cli)
     if(module STREQUAL "cli")
       add_dependencies(${module}_test nmc_cli)
     endif()
-    # Tests whose name contains "Slow" get the label "slow"; all run in make test.
-    gtest_discover_tests(${module}_test DISCOVERY_TIMEOUT 60
+    # Tests whose name contains "Slow" get the label "<module>-slow" (one
+    # label: gtest_discover_tests cannot pass a list), which ctest -L slow and
+    # -L <module> both select, as regular expressions; all run in make test.
+    gtest_discover_tests(${module}_test DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Slow*"
       PROPERTIES LABELS ${module} TIMEOUT 600)
+    gtest_discover_tests(${module}_test DISCOVERY_TIMEOUT 60 TEST_FILTER "*Slow*"
+      PROPERTIES LABELS ${module}-slow TIMEOUT 600)
   endif()
 endforeach()
 

@@ -45,10 +45,11 @@ int run_decode(const DecodeArgs& args, bool max_bytes_given, bool bpv_given) {
   Status written = write_mesh(args.output, decoded->mesh);
   if (!written.ok()) return report_write_error(written);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // A prefix is what --max-bytes and --bpv ask for, and what a cut stream
+  // is: progress, not a warning.
   if (decoded->truncated)
-    std::fprintf(stderr, "nmc: decode: truncated payload: used %llu of %llu bytes\n",
-                 static_cast<unsigned long long>(decoded->bytes_used),
-                 static_cast<unsigned long long>(decoded->bytes_total));
+    progress.stage("decode: a prefix of the stream: used " + std::to_string(decoded->bytes_used) + " of " +
+                   std::to_string(decoded->bytes_total) + " bytes");
   progress.stage("decode: wrote " + args.output + " (" + std::to_string(decoded->mesh.positions.size()) +
                  " vertices, " + std::to_string(decoded->mesh.triangles.size()) + " faces)");
   if (args.json)

@@ -16,5 +16,6 @@ Runner add_metric_command(CLI::App& app);
 Runner add_remesh_command(CLI::App& app);
 Runner add_encode_command(CLI::App& app);
 Runner add_decode_command(CLI::App& app);
+Runner add_rd_command(CLI::App& app);
 
 }  // namespace nmc::cli

@@ -37,6 +37,7 @@ int run(int argc, char** argv) {
   add(nmc::cli::add_remesh_command, "remesh", "Normal remesh of a mesh (.nrm for encode, or a mesh to view)");
   add(nmc::cli::add_encode_command, "encode", "Compress a mesh (remesh + wavelets + zerotrees), or a .nrm remesh, to a progressive .nmc stream");
   add(nmc::cli::add_decode_command, "decode", "Decode a .nmc stream, or its first bytes, to a mesh");
+  add(nmc::cli::add_rd_command, "rd", "Rate-distortion curves of a mesh: nmc (Butterfly, Loop) and peers, rd.csv + rd.svg");
 
   try {
     app.parse(argc, argv);

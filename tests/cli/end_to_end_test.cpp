@@ -81,7 +81,7 @@ std::string shared_mesh(const char* name) {
   return !path.empty() && fs::exists(path) ? path : std::string();
 }
 
-// Measured: Butterfly 40.5 / 46.7 / 51.1 dB, Loop 38.5 / 44.7 / 49.7 dB.
+// Measured: Butterfly 41.3 / 47.1 / 51.7 dB, Loop 39.0 / 45.1 / 50.5 dB.
 TEST(EndToEnd, MoleculeButterfly) {
   check_rate_distortion(molecule(test::make_temp_dir()), "", {"butterfly", {37.5, 43.5, 48.0}});
 }
