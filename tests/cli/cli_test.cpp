@@ -17,7 +17,14 @@ namespace {
 using test::run_command;
 namespace fs = std::filesystem;
 
-std::string nmc_cmd(const std::string& args) { return "'" + test::cli_path() + "' " + args; }
+// Built by appending: GCC 12's -Wrestrict misfires on "'" + std::string at -O2.
+std::string nmc_cmd(const std::string& args) {
+  std::string command = "'";
+  command += test::cli_path();
+  command += "' ";
+  command += args;
+  return command;
+}
 
 nlohmann::json run_json(const std::string& args) {
   test::CommandResult r = run_command(nmc_cmd(args));
