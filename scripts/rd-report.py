@@ -102,8 +102,8 @@ def mesh_section(name, curves):
     if "nmc-butterfly" in curves and "nmc-parametric" in curves:
         gains = []
         for v in (1, 2):
-            pn = [p for _, bpv, p, _ in curves["nmc-butterfly"] if abs(bpv - v) < 1e-6]
-            pp = [p for _, bpv, p, _ in curves["nmc-parametric"] if abs(bpv - v) < 1e-6]
+            pn = [p for _, bpv, p, _ in curves["nmc-butterfly"] if abs(bpv - v) < 0.01]
+            pp = [p for _, bpv, p, _ in curves["nmc-parametric"] if abs(bpv - v) < 0.01]
             if pn and pp:
                 gains.append(f"{v} bpv {pn[0] - pp[0]:+.2f} dB")
         notes.append("normal minus parametric remesh (Butterfly): " + ", ".join(gains))
