@@ -256,7 +256,7 @@ Runner add_encode_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   app.add_option("--max-vertices", args->remesh_options.max_vertices,
-                 "Remesh: vertex budget (0: the input's vertex count)")
+                 "Remesh: vertex budget (0: 1.4 x the input's vertices)")
       ->capture_default_str();
   app.add_option("--metric-samples", args->metric_samples, "Samples per direction for --target-psnr")
       ->check(CLI::Range(std::size_t{1000}, std::size_t{1} << 26))

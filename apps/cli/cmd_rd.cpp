@@ -522,7 +522,7 @@ Runner add_rd_command(CLI::App& app) {
   app.add_option("--max-error", args->remesh.max_error, "Remesh: stop refining faces below this relative error (0: off)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  app.add_option("--max-vertices", args->remesh.max_vertices, "Remesh: vertex budget (0: the input's vertex count)")
+  app.add_option("--max-vertices", args->remesh.max_vertices, "Remesh: vertex budget (0: 1.4 x the input's vertices)")
       ->capture_default_str();
   app.add_flag("--json", args->json, "Print a JSON report on stdout instead of the table");
   app.add_flag("-q,--quiet", args->quiet, "No progress on stderr (warnings are still shown)");

@@ -98,7 +98,7 @@ Runner add_remesh_command(CLI::App& app) {
                  "Stop refining faces whose error is below this (relative to the diagonal; 0: use the vertex budget)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  app.add_option("--max-vertices", args->options.max_vertices, "Vertex budget (0: the input's vertex count)")
+  app.add_option("--max-vertices", args->options.max_vertices, "Vertex budget (0: 1.4 x the input's vertices)")
       ->capture_default_str();
   app.add_option("--metric-samples", args->metric_samples, "Samples per direction for the reported error")
       ->check(CLI::Range(std::size_t{1000}, std::size_t{1} << 26))

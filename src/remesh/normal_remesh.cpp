@@ -48,6 +48,12 @@ inline Vec2 operator*(double s, Vec2 a) { return {s * a.x, s * a.y}; }
 inline double orient(Vec2 a, Vec2 b, Vec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
 
 constexpr double kStretchFactor = 2.0;
+// Default vertex budget, times the input's vertices. Measured (dinosaur,
+// skull): 1.5x instead of 1x costs nothing up to 2 bpv and gains 1.5-3 dB
+// from 4 bpv on (remesh 63.5 -> 65.9 and 67.7 -> 71.8 dB), the finer
+// details arriving late in the embedded stream; 1.4 keeps inside the
+// "about as many vertices as the input" band (0.7-1.5x).
+constexpr double kDefaultBudgetRatio = 1.4;
 // A fallback vertex farther than this times its parent edge's length from
 // its Butterfly prediction is moved to the nearest hit (see place()) ...
 constexpr double kMaxDetailRatio = 1.0;
@@ -616,7 +622,9 @@ void Remesher::run(std::vector<Vec3d>& positions, std::vector<char>& non_normal,
 
   const double diag = referenced_bounding_box(in_).diagonal();
   const double threshold = options_.max_error * diag;
-  const std::size_t budget = options_.max_vertices ? options_.max_vertices : in_.positions.size();
+  const std::size_t budget =
+      options_.max_vertices ? options_.max_vertices
+                            : static_cast<std::size_t>(kDefaultBudgetRatio * static_cast<double>(in_.positions.size()));
   std::priority_queue<Leaf> queue;
   for (std::uint32_t f = 0; f < mesh_.num_faces(0); ++f) queue.push(leaf(0, f));
   std::vector<std::size_t> faces_before;

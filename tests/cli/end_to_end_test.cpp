@@ -110,7 +110,7 @@ TEST(EndToEnd, SharedMaxPlanckLoop) {
 }
 
 // --max-bytes never exceeds its budget, and the cut stream decodes to the
-// same mesh as the same prefix of the whole stream.
+// same mesh as the prefix of the whole stream with the same payload bytes.
 TEST(EndToEnd, MaxBytesIsABudget) {
   std::string dir = test::make_temp_dir();
   const std::string input = molecule(dir);
@@ -124,7 +124,11 @@ TEST(EndToEnd, MaxBytesIsABudget) {
     EXPECT_LE(fs::file_size(cut), budget);
     EXPECT_GE(fs::file_size(cut), budget - budget / 100) << "the budget should be nearly used";
     ASSERT_EQ(run_command(nmc_cmd("decode -q " + cut + " -o " + dir + "/a.ply")).exit_code, 0);
-    ASSERT_EQ(run_command(nmc_cmd("decode -q --max-bytes " + std::to_string(fs::file_size(cut)) + " " + dir +
+    // The same payload bytes: the cut stream's header declares a shorter
+    // payload, whose varint may be shorter than the whole stream's.
+    const std::uint64_t prefix = fs::file_size(cut) - j["parts"]["header"].get<std::uint64_t>() +
+                                 whole["parts"]["header"].get<std::uint64_t>();
+    ASSERT_EQ(run_command(nmc_cmd("decode -q --max-bytes " + std::to_string(prefix) + " " + dir +
                                   "/whole.nmc -o " + dir + "/b.ply"))
                   .exit_code,
               0);
