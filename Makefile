@@ -33,7 +33,7 @@ asan: deps
 fuzz-build: deps
 	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DNMC_BUILD_FUZZ=ON -DNMC_SANITIZE=ON -DNMC_BUILD_TESTS=OFF -DNMC_BUILD_BENCH=OFF >/dev/null
-	@cmake --build $(FUZZ_DIR) -j $(JOBS)
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target nmc_fuzzers
 
 demo: release
 	@scripts/demo.sh $(RELEASE_DIR)/bin/nmc $(DEMO_DIR)

@@ -6,11 +6,14 @@
 // - BM_Decode: decode() of the whole stream (zerotree + inverse transform +
 //   extraction, no flatness pass): output vertices/s, and the peak heap
 //   bytes per output vertex (global operator new tracking).
+// - BM_DecodeDense: the same on a bumpy torus whose every coefficient is
+//   significant, so that the output is the whole ~100K-vertex hierarchy.
 #include <benchmark/benchmark.h>
 
 #include <malloc.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <memory>
 #include <new>
@@ -54,8 +57,14 @@ struct Fixture {
   EncodedStream stream;
 };
 
-Fixture& fixture() {
-  static std::unique_ptr<Fixture> f;
+// dense = false: the smooth torus (most fine details quantize to zero, so
+// the decoder builds about a quarter of the hierarchy). dense = true: the
+// same torus with a bumpy surface (radius modulated by a product of sines),
+// so that every coefficient is significant and the decoded mesh is the whole
+// ~100K-vertex hierarchy.
+Fixture& fixture(bool dense = false) {
+  static std::unique_ptr<Fixture> fixtures[2];
+  std::unique_ptr<Fixture>& f = fixtures[dense ? 1 : 0];
   if (!f) {
     f = std::make_unique<Fixture>();
     const TriangleMesh base = make_torus(16, 6);
@@ -70,7 +79,10 @@ Fixture& fixture() {
       Vec3d& p = f->surface.positions[v];
       const Vec3d centre = Vec3d{p.x, p.y, 0} / norm(Vec3d{p.x, p.y, 0});
       const Vec3d d = p - centre;
-      p = centre + 0.35 * d / norm(d);
+      // Angles around the axis and around the tube.
+      const double theta = std::atan2(p.y, p.x), phi = std::atan2(d.z, dot(d, centre));
+      const double bumps = dense ? 1.0 + 0.08 * std::sin(40.0 * theta) * std::sin(12.0 * phi) : 1.0;
+      p = centre + 0.35 * bumps * d / norm(d);
     }
     f->surface.source_vertices = f->surface.mesh.num_vertices();
     f->stream = encode(f->surface, {}).value();
@@ -118,6 +130,31 @@ void BM_Decode(benchmark::State& state) {
   state.counters["peak_B_per_vertex"] = peak_per_vertex;
 }
 BENCHMARK(BM_Decode)->Unit(benchmark::kMillisecond);
+
+void BM_DecodeDense(benchmark::State& state) {
+  Fixture& f = fixture(true);
+  DecodeOptions options;
+  options.flatness = 0;
+  std::size_t vertices = 0;
+  double peak_per_vertex = 0;
+  for (auto _ : state) {
+    const std::size_t before = g_heap.load();
+    g_peak.store(before);
+    Result<DecodedMesh> mesh = decode(f.stream.bytes, options);
+    if (!mesh.ok()) {
+      state.SkipWithError(mesh.status().message().c_str());
+      return;
+    }
+    vertices = mesh->mesh.positions.size();
+    peak_per_vertex = static_cast<double>(g_peak.load() - before) / static_cast<double>(vertices);
+    benchmark::DoNotOptimize(mesh);
+  }
+  state.counters["bytes"] = static_cast<double>(f.stream.bytes.size());
+  state.counters["vertices"] = static_cast<double>(vertices);
+  state.counters["vertices/s"] = benchmark::Counter(static_cast<double>(vertices), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["peak_B_per_vertex"] = peak_per_vertex;
+}
+BENCHMARK(BM_DecodeDense)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace nmc
