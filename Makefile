@@ -1,6 +1,7 @@
 # nmc — top-level entry points (see README.md).
 #   make demo   install deps, Release build, run the main job on the generated molecule
 #   make test   install deps, ASan+UBSan build with warnings as errors, all tests via CTest
+#               (-g1: line tables are all ASan reports need, and the build is ~1 min shorter)
 #   make bench  install deps, Release build, benchmarks
 #   make fuzz   clang libFuzzer build, run each fuzzer FUZZ_SECONDS (default 300)
 # After any of them the CLI is at build/bin/nmc.
@@ -26,7 +27,7 @@ release: deps
 
 asan: deps
 	@cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=Debug -DNMC_WERROR=ON -DNMC_SANITIZE=ON \
-	  -DNMC_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS="-O1" >/dev/null
+	  -DNMC_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS="-O1" -DCMAKE_CXX_FLAGS_DEBUG="-g1" >/dev/null
 	@cmake --build $(ASAN_DIR) -j $(JOBS)
 	@mkdir -p $(BUILD)/bin && ln -sf ../asan/bin/nmc $(BUILD)/bin/nmc
 
