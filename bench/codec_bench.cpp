@@ -107,8 +107,10 @@ void BM_ForwardTransform(benchmark::State& state) {
 }
 BENCHMARK(BM_ForwardTransform)->Unit(benchmark::kMillisecond);
 
-void BM_Decode(benchmark::State& state) {
-  Fixture& f = fixture();
+// Decodes the whole stream of a fixture: output vertices/s and peak heap
+// bytes per output vertex.
+void run_decode(benchmark::State& state, bool dense) {
+  Fixture& f = fixture(dense);
   DecodeOptions options;
   options.flatness = 0;
   std::size_t vertices = 0;
@@ -125,35 +127,16 @@ void BM_Decode(benchmark::State& state) {
     peak_per_vertex = static_cast<double>(g_peak.load() - before) / static_cast<double>(vertices);
     benchmark::DoNotOptimize(mesh);
   }
+  if (dense) state.counters["bytes"] = static_cast<double>(f.stream.bytes.size());
   state.counters["vertices"] = static_cast<double>(vertices);
   state.counters["vertices/s"] = benchmark::Counter(static_cast<double>(vertices), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["peak_B_per_vertex"] = peak_per_vertex;
 }
+
+void BM_Decode(benchmark::State& state) { run_decode(state, false); }
 BENCHMARK(BM_Decode)->Unit(benchmark::kMillisecond);
 
-void BM_DecodeDense(benchmark::State& state) {
-  Fixture& f = fixture(true);
-  DecodeOptions options;
-  options.flatness = 0;
-  std::size_t vertices = 0;
-  double peak_per_vertex = 0;
-  for (auto _ : state) {
-    const std::size_t before = g_heap.load();
-    g_peak.store(before);
-    Result<DecodedMesh> mesh = decode(f.stream.bytes, options);
-    if (!mesh.ok()) {
-      state.SkipWithError(mesh.status().message().c_str());
-      return;
-    }
-    vertices = mesh->mesh.positions.size();
-    peak_per_vertex = static_cast<double>(g_peak.load() - before) / static_cast<double>(vertices);
-    benchmark::DoNotOptimize(mesh);
-  }
-  state.counters["bytes"] = static_cast<double>(f.stream.bytes.size());
-  state.counters["vertices"] = static_cast<double>(vertices);
-  state.counters["vertices/s"] = benchmark::Counter(static_cast<double>(vertices), benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["peak_B_per_vertex"] = peak_per_vertex;
-}
+void BM_DecodeDense(benchmark::State& state) { run_decode(state, true); }
 BENCHMARK(BM_DecodeDense)->Unit(benchmark::kMillisecond);
 
 }  // namespace
