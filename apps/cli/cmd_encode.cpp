@@ -245,19 +245,7 @@ Runner add_encode_command(CLI::App& app) {
   app.add_option("--remesh", args->remesh,
                  "normal (piercing) | parametric (every new vertex at its parametric midpoint)")
       ->capture_default_str();
-  app.add_option("--base-vertices", args->remesh_options.base_vertices, "Remesh: base mesh size (0: automatic)")
-      ->check(CLI::Range(std::size_t{0}, std::size_t{1} << 24))
-      ->capture_default_str();
-  app.add_option("--levels", args->remesh_options.levels, "Remesh: maximum refinement depth")
-      ->check(CLI::Range(1, 12))
-      ->capture_default_str();
-  app.add_option("--max-error", args->remesh_options.max_error,
-                 "Remesh: stop refining faces below this error (relative to the diagonal)")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  app.add_option("--max-vertices", args->remesh_options.max_vertices,
-                 "Remesh: vertex budget (0: 1.4 x the input's vertices)")
-      ->capture_default_str();
+  add_remesh_options(app, args->remesh_options, "Remesh: ");
   app.add_option("--metric-samples", args->metric_samples, "Samples per direction for --target-psnr")
       ->check(CLI::Range(std::size_t{1000}, std::size_t{1} << 26))
       ->capture_default_str();

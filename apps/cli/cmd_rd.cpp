@@ -513,17 +513,7 @@ Runner add_rd_command(CLI::App& app) {
   app.add_option("--metric-samples", args->metric_samples, "Samples per direction for each measurement")
       ->check(CLI::Range(std::size_t{1000}, std::size_t{1} << 26))
       ->capture_default_str();
-  app.add_option("--base-vertices", args->remesh.base_vertices, "Remesh: base mesh size (0: automatic)")
-      ->check(CLI::Range(std::size_t{0}, std::size_t{1} << 24))
-      ->capture_default_str();
-  app.add_option("--levels", args->remesh.levels, "Remesh: maximum refinement depth")
-      ->check(CLI::Range(1, 12))
-      ->capture_default_str();
-  app.add_option("--max-error", args->remesh.max_error, "Remesh: stop refining faces below this relative error (0: off)")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  app.add_option("--max-vertices", args->remesh.max_vertices, "Remesh: vertex budget (0: 1.4 x the input's vertices)")
-      ->capture_default_str();
+  add_remesh_options(app, args->remesh, "Remesh: ");
   app.add_flag("--json", args->json, "Print a JSON report on stdout instead of the table");
   app.add_flag("-q,--quiet", args->quiet, "No progress on stderr (warnings are still shown)");
   return [args] { return run_rd(*args); };

@@ -90,16 +90,7 @@ Runner add_remesh_command(CLI::App& app) {
   auto args = std::make_shared<RemeshArgs>();
   app.add_option("input", args->input, "Input mesh (.ply, .obj, .off)")->required();
   app.add_option("-o,--output", args->output, "Output: .nrm (for nmc encode) or a mesh (.ply, .obj, .off)")->required();
-  app.add_option("--base-vertices", args->options.base_vertices, "Base mesh size (0: automatic: the best of four sizes around sqrt(V)/2, measured)")
-      ->check(CLI::Range(std::size_t{0}, std::size_t{1} << 24))
-      ->capture_default_str();
-  app.add_option("--levels", args->options.levels, "Maximum refinement depth")->check(CLI::Range(1, 12))->capture_default_str();
-  app.add_option("--max-error", args->options.max_error,
-                 "Stop refining faces whose error is below this (relative to the diagonal; 0: use the vertex budget)")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  app.add_option("--max-vertices", args->options.max_vertices, "Vertex budget (0: 1.4 x the input's vertices)")
-      ->capture_default_str();
+  add_remesh_options(app, args->options, "");
   app.add_option("--metric-samples", args->metric_samples, "Samples per direction for the reported error")
       ->check(CLI::Range(std::size_t{1000}, std::size_t{1} << 26))
       ->capture_default_str();

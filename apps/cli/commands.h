@@ -5,6 +5,9 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <string>
+
+#include "nmc/remesh.h"
 
 namespace nmc::cli {
 
@@ -17,5 +20,9 @@ Runner add_remesh_command(CLI::App& app);
 Runner add_encode_command(CLI::App& app);
 Runner add_decode_command(CLI::App& app);
 Runner add_rd_command(CLI::App& app);
+
+// --base-vertices, --levels, --max-error, --max-vertices into `options`;
+// `prefix` starts each help text ("Remesh: " where other options come first).
+void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string& prefix);
 
 }  // namespace nmc::cli

@@ -1,0 +1,24 @@
+// The remesher's options, shared by `nmc remesh`, `nmc encode` and `nmc rd`.
+#include <string>
+
+#include "commands.h"
+
+namespace nmc::cli {
+
+void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string& prefix) {
+  app.add_option("--base-vertices", options.base_vertices,
+                 prefix + "base mesh size (0: automatic: the best of four sizes around sqrt(V)/2, measured)")
+      ->check(CLI::Range(std::size_t{0}, std::size_t{1} << 24))
+      ->capture_default_str();
+  app.add_option("--levels", options.levels, prefix + "maximum refinement depth")
+      ->check(CLI::Range(1, 12))
+      ->capture_default_str();
+  app.add_option("--max-error", options.max_error,
+                 prefix + "stop refining faces whose error is below this (relative to the diagonal; 0: off)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--max-vertices", options.max_vertices, prefix + "vertex budget (0: 1.4 x the input's vertices)")
+      ->capture_default_str();
+}
+
+}  // namespace nmc::cli
