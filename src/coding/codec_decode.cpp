@@ -107,6 +107,9 @@ Result<DecodedMesh> decode(std::span<const std::uint8_t> bytes, const DecodeOpti
     std::vector<NodeValue> values = collect_values(zt.state, step, h.flags & kFlagLevelWeighting);
     const Vec3d bbox_min{h.bbox_min[0], h.bbox_min[1], h.bbox_min[2]};
     std::vector<Vec3d> base = collect_base(zt.state, bbox_min, step);
+    // The node lists are no longer needed: free them before the hierarchy
+    // grows (they would otherwise add to the decoder's peak heap).
+    zt.state = ZerotreeState{};
     NMC_ASSIGN_OR_RETURN(Reconstruction r, reconstruct_stream(h, s.base, std::move(values), std::move(base), options));
     DecodedMesh out;
     out.mesh = std::move(r.mesh);

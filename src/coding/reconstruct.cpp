@@ -191,7 +191,9 @@ Result<Reconstruction> reconstruct(ReconstructionInput in) {
   const std::size_t v0 = mesh.num_base_vertices();
 
   // Phase A: the structure the coefficients need.
-  std::sort(in.nodes.begin(), in.nodes.end(), [](const NodeValue& a, const NodeValue& b) { return a.key < b.key; });
+  // collect_values() already yields key order; sort only other inputs.
+  auto by_key = [](const NodeValue& a, const NodeValue& b) { return a.key < b.key; };
+  if (!std::is_sorted(in.nodes.begin(), in.nodes.end(), by_key)) std::sort(in.nodes.begin(), in.nodes.end(), by_key);
   struct VertexValue {
     std::uint32_t vertex, tail;
     Vec3d value;

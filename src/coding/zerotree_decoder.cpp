@@ -5,6 +5,7 @@
 #include "coding/zerotree_decoder.h"
 
 #include <algorithm>
+#include <array>
 
 #include "coding/arith_decoder.h"
 
@@ -62,24 +63,55 @@ ZerotreeDecoded decode_zerotree(const ZerotreeLayout& layout, std::span<const st
 }
 
 std::vector<NodeValue> collect_values(const ZerotreeState& state, double step, bool weighting) {
-  struct Entry {
-    std::uint64_t key;
-    int comp;
-    double value;
+  // The three components' materialized trees are walked in lockstep, level
+  // by level. Within a level, key order is index order, i.e. the order of
+  // the parents followed by the slot, and children are stored by slot
+  // (trap 5): so emitting each level's nodes in parent order, slot by slot,
+  // yields the values sorted by key without a sort. A cursor holds one
+  // potential node and its materialized id in each component (or kNoNode).
+  struct Cursor {
+    std::uint64_t index;
+    std::array<std::uint32_t, kComponents> id;
   };
-  std::vector<Entry> entries;
-  for (int c = 0; c < kComponents; ++c)
-    for (std::uint32_t id : state.comp[c].lsp) {
-      const ZtNode& n = state.comp[c].nodes[id];
-      const double magnitude = estimate(n.mag, n.plane) * step / level_weight(n.level, weighting);
-      entries.push_back({n.key, c, n.negative ? -magnitude : magnitude});
-    }
-  std::sort(entries.begin(), entries.end(),
-            [](const Entry& a, const Entry& b) { return a.key != b.key ? a.key < b.key : a.comp < b.comp; });
+  std::size_t significant = 0;
+  for (int c = 0; c < kComponents; ++c) significant = std::max(significant, state.comp[c].lsp.size());
   std::vector<NodeValue> values;
-  for (const Entry& e : entries) {
-    if (values.empty() || values.back().key != e.key) values.push_back({e.key, Vec3d{}});
-    values.back().value[e.comp] = e.value;
+  values.reserve(significant);  // at least the largest component's count (no reallocation when one dominates)
+  std::vector<Cursor> level_nodes, next;
+  const std::size_t roots = state.layout.root_boundary.size();
+  level_nodes.reserve(roots);
+  for (std::size_t r = 0; r < roots; ++r) {
+    const auto id = static_cast<std::uint32_t>(r);  // roots are nodes 0..E0-1 of every component
+    level_nodes.push_back({r, {id, id, id}});
+  }
+  for (int level = 0; !level_nodes.empty(); ++level) {
+    next.clear();
+    for (const Cursor& cur : level_nodes) {
+      bool any = false;
+      Vec3d value;
+      int children = 0;
+      for (int c = 0; c < kComponents; ++c) {
+        if (cur.id[static_cast<std::size_t>(c)] == kNoNode) continue;
+        const ZtNode& n = state.comp[c].nodes[cur.id[static_cast<std::size_t>(c)]];
+        if (n.first_child != kNoNode) children = std::max(children, static_cast<int>(n.num_children));
+        if (!n.significant) continue;
+        const double magnitude = estimate(n.mag, n.plane) * step / level_weight(n.level, weighting);
+        value[c] = n.negative ? -magnitude : magnitude;
+        any = true;
+      }
+      if (any) values.push_back({node_key(level, cur.index), value});
+      for (int slot = 0; slot < children; ++slot) {
+        Cursor child{cur.index * 4 + static_cast<std::uint64_t>(slot), {kNoNode, kNoNode, kNoNode}};
+        for (int c = 0; c < kComponents; ++c) {
+          if (cur.id[static_cast<std::size_t>(c)] == kNoNode) continue;
+          const ZtNode& n = state.comp[c].nodes[cur.id[static_cast<std::size_t>(c)]];
+          if (n.first_child != kNoNode && slot < n.num_children)
+            child.id[static_cast<std::size_t>(c)] = n.first_child + static_cast<std::uint32_t>(slot);
+        }
+        next.push_back(child);
+      }
+    }
+    level_nodes.swap(next);
   }
   return values;
 }
