@@ -3,7 +3,7 @@
 
 #include <algorithm>
 #include <string>
-#include <unordered_map>
+#include <bit>
 
 #include "coding/edge_tree.h"
 #include "wavelet/stencil.h"
@@ -21,6 +21,52 @@ std::uint64_t total_faces(const SemiRegularMesh& mesh) {
   for (int j = 0; j < mesh.num_levels(); ++j) n += mesh.num_faces(j);
   return n;
 }
+
+// The located tree edges of non-root nodes, by node key: open addressing
+// with linear probing (key 0 marks an empty slot; level-0 keys are never
+// stored), at most half full. One flat array instead of a node per entry.
+class NodeMemo {
+ public:
+  const TreeEdge* find(std::uint64_t key) const {
+    if (slots_.empty()) return nullptr;
+    for (std::size_t i = slot_of(key);; i = (i + 1) & mask_) {
+      if (slots_[i].key == key) return &slots_[i].edge;
+      if (slots_[i].key == 0) return nullptr;
+    }
+  }
+  void insert(std::uint64_t key, TreeEdge edge) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    place(key, edge);
+    ++size_;
+  }
+
+ private:
+  struct Slot {
+    std::uint64_t key = 0;
+    TreeEdge edge;
+  };
+  std::size_t slot_of(std::uint64_t key) const {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift_) & mask_;
+  }
+  void place(std::uint64_t key, TreeEdge edge) {
+    std::size_t i = slot_of(key);
+    while (slots_[i].key != 0) i = (i + 1) & mask_;
+    slots_[i] = {key, edge};
+  }
+  void grow() {
+    std::vector<Slot> old = std::move(slots_);
+    const std::size_t capacity = old.empty() ? 1024 : 2 * old.size();
+    slots_.assign(capacity, Slot{});
+    mask_ = capacity - 1;
+    shift_ = 64 - std::countr_zero(capacity);
+    for (const Slot& slot : old)
+      if (slot.key != 0) place(slot.key, slot.edge);
+  }
+
+  std::vector<Slot> slots_;
+  std::size_t size_ = 0, mask_ = 0;
+  int shift_ = 64;
+};
 
 // Grows a SemiRegularMesh so that tree nodes exist. Node refs stay valid
 // while the mesh grows: split() appends faces and never renumbers.
@@ -65,8 +111,7 @@ class TreeGrower {
       return roots_[index];
     }
     const std::uint64_t key = node_key(level, index);
-    auto it = memo_.find(key);
-    if (it != memo_.end()) return it->second;
+    if (const TreeEdge* known = memo_.find(key)) return *known;
     const int slot = static_cast<int>(index & 3u);
     const std::uint64_t parent = index >> 2;
     NMC_ASSIGN_OR_RETURN(TreeEdge p, locate(level - 1, parent));
@@ -81,7 +126,7 @@ class TreeGrower {
     }
     TreeEdge c = tree_child(mesh_, level - 1, p, slot);
     if (!c.valid()) return Status(StatusCode::Internal, "reconstruct: child not created");
-    memo_.emplace(key, c);
+    memo_.insert(key, c);
     return c;
   }
 
@@ -106,7 +151,7 @@ class TreeGrower {
   SemiRegularMesh& mesh_;
   std::uint64_t max_faces_;
   std::vector<TreeEdge> roots_;
-  std::unordered_map<std::uint64_t, TreeEdge> memo_;
+  NodeMemo memo_;
   std::uint64_t splits_ = 0;
 };
 

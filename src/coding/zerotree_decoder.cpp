@@ -92,11 +92,13 @@ std::vector<NodeValue> collect_values(const ZerotreeState& state, double step, b
       int children = 0;
       for (int c = 0; c < kComponents; ++c) {
         if (cur.id[static_cast<std::size_t>(c)] == kNoNode) continue;
-        const ZtNode& n = state.comp[c].nodes[cur.id[static_cast<std::size_t>(c)]];
+        const std::uint32_t id = cur.id[static_cast<std::size_t>(c)];
+        const ZtNode& n = state.comp[c].nodes[id];
         if (n.first_child != kNoNode) children = std::max(children, static_cast<int>(n.num_children));
-        if (!n.significant) continue;
-        const double magnitude = estimate(n.mag, n.plane) * step / level_weight(n.level, weighting);
-        value[c] = n.negative ? -magnitude : magnitude;
+        if (n.lsp == kNoNode) continue;
+        const LspEntry& e = state.comp[c].lsp[n.lsp];
+        const double magnitude = estimate(e.mag, e.plane) * step / level_weight(e.level, weighting);
+        value[c] = e.negative ? -magnitude : magnitude;
         any = true;
       }
       if (any) values.push_back({node_key(level, cur.index), value});

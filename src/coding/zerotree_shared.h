@@ -47,17 +47,28 @@ inline constexpr int kComponents = 3;
 inline constexpr int kLevelContexts = 8;
 inline constexpr std::uint32_t kNoNode = 0xffffffffu;
 
+// 16 bytes: the LIP and LIS passes touch every node of a plane, so the node
+// array is kept small. A node's index in the potential tree is not stored:
+// collect_values() recomputes it while walking from the roots.
 struct ZtNode {
-  std::uint64_t key = 0;               // node_key(level, index)
   std::uint32_t parent = kNoNode;      // materialized parent (same component)
   std::uint32_t first_child = kNoNode; // children are consecutive
-  std::uint32_t mag = 0;               // known magnitude bits (integer units)
-  std::int8_t plane = 0;               // lowest known plane (valid when significant)
+  std::uint32_t lsp = kNoNode;         // its LSP entry once significant
   std::uint8_t level = 0;
   std::uint8_t boundary = 0;
   std::uint8_t significant = 0;
-  std::uint8_t negative = 0;
   std::uint8_t num_children = 0;
+};
+
+// A significant node's magnitude state lives in its LSP entry rather than in
+// the node, so that the refinement pass (every significant node at every
+// plane) streams through one array instead of gathering from the nodes.
+struct LspEntry {
+  std::uint32_t node = 0;
+  std::uint32_t mag = 0;     // known magnitude bits (integer units)
+  std::int8_t plane = 0;     // lowest known plane
+  std::uint8_t level = 0;    // copy of the node's level (refinement context)
+  std::uint8_t negative = 0;
 };
 
 struct ComponentContexts {
@@ -75,7 +86,8 @@ struct LisEntry {
 
 struct ComponentState {
   std::vector<ZtNode> nodes;
-  std::vector<std::uint32_t> lip, lsp;
+  std::vector<std::uint32_t> lip;
+  std::vector<LspEntry> lsp;
   std::vector<LisEntry> lis;
   std::size_t lsp_before = 0;
   ComponentContexts ctx;
@@ -115,7 +127,6 @@ struct ZerotreeState {
       c.lip.resize(roots);
       for (std::size_t r = 0; r < roots; ++r) {
         ZtNode& n = c.nodes[r];
-        n.key = node_key(0, r);
         n.boundary = layout.root_boundary[r];
         c.lip[r] = static_cast<std::uint32_t>(r);
         if (has_children(0)) c.lis.push_back({static_cast<std::uint32_t>(r), 0});
@@ -164,10 +175,8 @@ RunResult run_zerotree(ZerotreeState& s, Io& io) {
     if (io.stop()) return false;
     ZtNode& node = c.nodes[id];
     node.significant = 1;
-    node.negative = static_cast<std::uint8_t>(negative);
-    node.mag = 1u << n;
-    node.plane = static_cast<std::int8_t>(n);
-    c.lsp.push_back(id);
+    node.lsp = static_cast<std::uint32_t>(c.lsp.size());
+    c.lsp.push_back({id, 1u << n, static_cast<std::int8_t>(n), node.level, static_cast<std::uint8_t>(negative)});
     return true;
   };
   auto sorting = [&](int ci, int n) -> RunResult {
@@ -197,10 +206,8 @@ RunResult run_zerotree(ZerotreeState& s, Io& io) {
         s.total_nodes += static_cast<std::uint64_t>(count);
         if (!io.budget(s.total_nodes)) return RunResult::OverBudget;
         const auto first = static_cast<std::uint32_t>(c.nodes.size());
-        const std::uint64_t index = key_index(c.nodes[id].key);
         for (int slot = 0; slot < count; ++slot) {
           ZtNode child;
-          child.key = node_key(level + 1, index * 4 + static_cast<std::uint64_t>(slot));
           child.parent = id;
           child.level = static_cast<std::uint8_t>(level + 1);
           child.boundary = static_cast<std::uint8_t>(slot <= 1 ? c.nodes[id].boundary : 0);
@@ -235,13 +242,12 @@ RunResult run_zerotree(ZerotreeState& s, Io& io) {
   auto refinement = [&](int ci, int n) -> RunResult {
     ComponentState& c = s.comp[ci];
     for (std::size_t i = 0; i < c.lsp_before; ++i) {
-      const std::uint32_t id = c.lsp[i];
-      ZtNode& node = c.nodes[id];
-      const int first = node.plane == n + 1 && (node.mag >> (n + 1)) == 1u;
-      const int bit = io.code(c.ctx.refine[first][level_ctx(node.level)], io.mag_bit(ci, id, n));
+      LspEntry& e = c.lsp[i];
+      const int first = e.plane == n + 1 && (e.mag >> (n + 1)) == 1u;
+      const int bit = io.code(c.ctx.refine[first][level_ctx(e.level)], io.mag_bit(ci, e.node, n));
       if (io.stop()) return RunResult::Stopped;
-      c.nodes[id].mag |= static_cast<std::uint32_t>(bit) << n;
-      c.nodes[id].plane = static_cast<std::int8_t>(n);
+      e.mag |= static_cast<std::uint32_t>(bit) << n;
+      e.plane = static_cast<std::int8_t>(n);
     }
     return RunResult::Complete;
   };

@@ -125,8 +125,9 @@ bool SemiRegularMesh::faces_around(int level, std::uint32_t f, int corner, std::
     if (out.size() > 4096) return false;  // defensive: never loops on corrupt adjacency
   }
   // Open fan: continue clockwise from f across the edge leaving v; its twin
-  // enters v, so v is at the twin's next corner.
-  std::vector<std::uint32_t> other;
+  // enters v, so v is at the twin's next corner. Those faces are appended,
+  // then reversed and rotated to the front (no second buffer).
+  const std::size_t ccw = out.size();
   h = f;
   c = corner;
   while (true) {
@@ -134,10 +135,11 @@ bool SemiRegularMesh::faces_around(int level, std::uint32_t f, int corner, std::
     if (twin == kNoIndex) break;
     h = twin >> 2;
     c = next(static_cast<int>(twin & 3u));
-    other.push_back(h);
-    if (other.size() > 4096) break;
+    out.push_back(h);
+    if (out.size() - ccw > 4096) break;
   }
-  out.insert(out.begin(), other.rbegin(), other.rend());
+  std::reverse(out.begin() + static_cast<std::ptrdiff_t>(ccw), out.end());
+  std::rotate(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(ccw), out.end());
   return false;
 }
 
@@ -156,10 +158,14 @@ void SemiRegularMesh::ensure_ring(int level, std::uint32_t f, int corner) {
   const std::uint32_t p = parent(level, f);
   if (birth_[v] < level) {
     // v is even: f is p's corner child at v, and the faces of `level` around
-    // v are the corner children of the faces of level-1 around v.
+    // v are the corner children of the faces of level-1 around v. p is split,
+    // so by the restriction invariant every level-1 face around v already
+    // exists (no recursion needed) and `ring` is the whole fan.
     const int pc = static_cast<int>(f - levels_[level - 1].first_child[p]);
-    ensure_ring(level - 1, p, pc);
-    std::vector<std::uint32_t> ring;
+    // One scratch fan per level: split(level-1, ...) below only recurses into
+    // coarser levels, so it never reuses this level's buffer.
+    thread_local std::array<std::vector<std::uint32_t>, kMaxLevels> rings;
+    std::vector<std::uint32_t>& ring = rings[static_cast<std::size_t>(level - 1)];
     faces_around(level - 1, p, pc, ring);
     for (std::uint32_t h : ring) split(level - 1, h);
   } else {
