@@ -43,9 +43,10 @@ Result<Reconstruction> reconstruct_stream(const NmcHeader& header, const Triangl
                                           std::vector<NodeValue> values, std::vector<Vec3d> base_positions,
                                           const DecodeOptions& options) {
   const int max_level = options.max_level < 0 ? header.depth : options.max_level;
+  // The nodes of levels >= max_level are a suffix of the key-ordered list.
   if (max_level < header.depth)
-    values.erase(std::remove_if(values.begin(), values.end(),
-                                [&](const NodeValue& v) { return key_level(v.key) >= max_level; }),
+    values.erase(std::partition_point(values.begin(), values.end(),
+                                      [&](const NodeValue& v) { return key_level(v.key) < max_level; }),
                  values.end());
   TriangleMesh base;
   base.triangles = base_connectivity.triangles;

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <string>
-#include <bit>
 
 #include "coding/edge_tree.h"
 #include "wavelet/stencil.h"
@@ -22,64 +21,23 @@ std::uint64_t total_faces(const SemiRegularMesh& mesh) {
   return n;
 }
 
-// The located tree edges of non-root nodes, by node key: open addressing
-// with linear probing (key 0 marks an empty slot; level-0 keys are never
-// stored), at most half full. One flat array instead of a node per entry.
-class NodeMemo {
- public:
-  const TreeEdge* find(std::uint64_t key) const {
-    if (slots_.empty()) return nullptr;
-    for (std::size_t i = slot_of(key);; i = (i + 1) & mask_) {
-      if (slots_[i].key == key) return &slots_[i].edge;
-      if (slots_[i].key == 0) return nullptr;
-    }
-  }
-  void insert(std::uint64_t key, TreeEdge edge) {
-    if (2 * (size_ + 1) > slots_.size()) grow();
-    place(key, edge);
-    ++size_;
-  }
-
- private:
-  struct Slot {
-    std::uint64_t key = 0;
-    TreeEdge edge;
-  };
-  std::size_t slot_of(std::uint64_t key) const {
-    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift_) & mask_;
-  }
-  void place(std::uint64_t key, TreeEdge edge) {
-    std::size_t i = slot_of(key);
-    while (slots_[i].key != 0) i = (i + 1) & mask_;
-    slots_[i] = {key, edge};
-  }
-  void grow() {
-    std::vector<Slot> old = std::move(slots_);
-    const std::size_t capacity = old.empty() ? 1024 : 2 * old.size();
-    slots_.assign(capacity, Slot{});
-    mask_ = capacity - 1;
-    shift_ = 64 - std::countr_zero(capacity);
-    for (const Slot& slot : old)
-      if (slot.key != 0) place(slot.key, slot.edge);
-  }
-
-  std::vector<Slot> slots_;
-  std::size_t size_ = 0, mask_ = 0;
-  int shift_ = 64;
-};
-
 // Grows a SemiRegularMesh so that tree nodes exist. Node refs stay valid
-// while the mesh grows: split() appends faces and never renumbers.
+// while the mesh grows: split() appends faces and never renumbers. Nodes are
+// named by their position in the node list (reconstruct.h), whose parent
+// links replace a search by key; each node is located at most once, when a
+// coded node first needs it, and its edge is kept in edges_.
 class TreeGrower {
  public:
-  TreeGrower(SemiRegularMesh& mesh, std::uint64_t max_faces) : mesh_(mesh), max_faces_(max_faces) {
+  TreeGrower(SemiRegularMesh& mesh, const std::vector<NodeValue>& nodes, std::uint64_t max_faces)
+      : mesh_(mesh), nodes_(nodes), max_faces_(max_faces), edges_(nodes.size()) {
     roots_ = tree_roots(mesh_);
   }
 
-  // Makes the odd vertex of node (level, index) exist; returns it and the
-  // tail of the node's directed edge.
-  Result<std::pair<std::uint32_t, std::uint32_t>> make_vertex(int level, std::uint64_t index) {
-    NMC_ASSIGN_OR_RETURN(TreeEdge e, locate(level, index));
+  // Makes the odd vertex of node u exist; returns it and the tail of the
+  // node's directed edge.
+  Result<std::pair<std::uint32_t, std::uint32_t>> make_vertex(std::uint32_t u) {
+    const int level = key_level(nodes_[u].key);
+    NMC_ASSIGN_OR_RETURN(TreeEdge e, locate(u));
     std::uint32_t v = tree_vertex(mesh_, level, e);
     if (v == kNoIndex) {
       NMC_RETURN_IF_ERROR(split_side(level, e, 0, /*or_other=*/true));
@@ -105,55 +63,75 @@ class TreeGrower {
     return ok_status();
   }
 
-  Result<TreeEdge> locate(int level, std::uint64_t index) {
+  Result<TreeEdge> locate(std::uint32_t u) {
+    const int level = key_level(nodes_[u].key);
+    const std::uint64_t index = key_index(nodes_[u].key);
     if (level == 0) {
       if (index >= roots_.size()) return corrupt("root index out of range");
       return roots_[index];
     }
-    const std::uint64_t key = node_key(level, index);
-    if (const TreeEdge* known = memo_.find(key)) return *known;
+    if (edges_[u].valid()) return edges_[u];
     const int slot = static_cast<int>(index & 3u);
-    const std::uint64_t parent = index >> 2;
-    NMC_ASSIGN_OR_RETURN(TreeEdge p, locate(level - 1, parent));
+    const std::uint32_t parent = nodes_[u].parent;
+    NMC_ASSIGN_OR_RETURN(TreeEdge p, locate(parent));
     if (slot <= 1) {
       const EdgeRef l = tree_side(mesh_, level - 1, p, 0), r = tree_side(mesh_, level - 1, p, 1);
       const bool any = (l.valid() && mesh_.is_split(level - 1, l.face)) || (r.valid() && mesh_.is_split(level - 1, r.face));
       if (!any) NMC_RETURN_IF_ERROR(split_side(level - 1, p, 0, true));
     } else {
       const int side = slot - 2;
-      NMC_RETURN_IF_ERROR(ensure_side(level - 1, parent, side));
+      NMC_RETURN_IF_ERROR(ensure_side(parent, side));
       NMC_RETURN_IF_ERROR(split_side(level - 1, p, side, false));
     }
     TreeEdge c = tree_child(mesh_, level - 1, p, slot);
     if (!c.valid()) return Status(StatusCode::Internal, "reconstruct: child not created");
-    memo_.insert(key, c);
+    edges_[u] = c;
     return c;
   }
 
-  // Makes the face on `side` of node (level, index) exist.
-  Status ensure_side(int level, std::uint64_t index, int side) {
-    NMC_ASSIGN_OR_RETURN(TreeEdge e, locate(level, index));
+  // Makes the face on `side` of node u exist.
+  Status ensure_side(std::uint32_t u, int side) {
+    const int level = key_level(nodes_[u].key);
+    NMC_ASSIGN_OR_RETURN(TreeEdge e, locate(u));
     if (tree_side(mesh_, level, e, side).valid()) return ok_status();
     if (level == 0) return corrupt("a node needs a face beyond the mesh boundary");
-    const int slot = static_cast<int>(index & 3u);
+    const int slot = static_cast<int>(key_index(nodes_[u].key) & 3u);
     // Slots 2 and 3 lie inside one split face: both their faces exist. The
     // halves run along the parent: their missing side is a child of the
     // parent's face on the same side.
     if (slot >= 2) return Status(StatusCode::Internal, "reconstruct: interior child without a face");
-    const std::uint64_t parent = index >> 2;
-    NMC_RETURN_IF_ERROR(ensure_side(level - 1, parent, side));
-    NMC_ASSIGN_OR_RETURN(TreeEdge p, locate(level - 1, parent));
+    const std::uint32_t parent = nodes_[u].parent;
+    NMC_RETURN_IF_ERROR(ensure_side(parent, side));
+    NMC_ASSIGN_OR_RETURN(TreeEdge p, locate(parent));
     NMC_RETURN_IF_ERROR(split_side(level - 1, p, side, false));
     if (!tree_side(mesh_, level, e, side).valid()) return Status(StatusCode::Internal, "reconstruct: side not created");
     return ok_status();
   }
 
   SemiRegularMesh& mesh_;
+  const std::vector<NodeValue>& nodes_;
   std::uint64_t max_faces_;
   std::vector<TreeEdge> roots_;
-  NodeMemo memo_;
+  std::vector<TreeEdge> edges_;  // per node: its located edge (invalid: not yet)
   std::uint64_t splits_ = 0;
 };
+
+// The node list invariant of reconstruct.h: every non-root node's parent
+// comes earlier and is the node (level - 1, index / 4); levels never
+// decrease. The grower's recursion relies on it.
+bool valid_node_list(const std::vector<NodeValue>& nodes) {
+  if (nodes.size() >= kNoIndex) return false;
+  int previous_level = 0;
+  for (std::size_t u = 0; u < nodes.size(); ++u) {
+    const NodeValue& n = nodes[u];
+    const int level = key_level(n.key);
+    if (level < previous_level) return false;
+    previous_level = level;
+    if (level == 0) continue;
+    if (n.parent >= u || nodes[n.parent].key != node_key(level - 1, key_index(n.key) >> 2)) return false;
+  }
+  return true;
+}
 
 // True when every level face around corner c of face f exists (the fan is
 // closed or ends at mesh boundary edges): the Butterfly stencils of f's
@@ -236,21 +214,22 @@ Result<Reconstruction> reconstruct(ReconstructionInput in) {
   const std::size_t v0 = mesh.num_base_vertices();
 
   // Phase A: the structure the coefficients need.
-  // collect_values() already yields key order; sort only other inputs.
-  auto by_key = [](const NodeValue& a, const NodeValue& b) { return a.key < b.key; };
-  if (!std::is_sorted(in.nodes.begin(), in.nodes.end(), by_key)) std::sort(in.nodes.begin(), in.nodes.end(), by_key);
+  if (!valid_node_list(in.nodes)) return Status(StatusCode::Internal, "reconstruct: malformed node list");
   struct VertexValue {
     std::uint32_t vertex, tail;
     Vec3d value;
   };
   std::vector<VertexValue> vertex_values;
-  vertex_values.reserve(in.nodes.size());
+  vertex_values.reserve(static_cast<std::size_t>(
+      std::count_if(in.nodes.begin(), in.nodes.end(), [](const NodeValue& n) { return n.coded; })));
   {
-    TreeGrower grower(mesh, in.max_faces);
-    for (const NodeValue& node : in.nodes) {
+    TreeGrower grower(mesh, in.nodes, in.max_faces);
+    for (std::uint32_t u = 0; u < in.nodes.size(); ++u) {
+      const NodeValue& node = in.nodes[u];
+      if (!node.coded) continue;
       const int level = key_level(node.key);
       if (level >= kMaxLevels - 1) return corrupt("node level out of range");
-      NMC_ASSIGN_OR_RETURN(auto vt, grower.make_vertex(level, key_index(node.key)));
+      NMC_ASSIGN_OR_RETURN(auto vt, grower.make_vertex(u));
       vertex_values.push_back({vt.first, vt.second, node.value});
     }
   }

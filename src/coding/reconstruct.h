@@ -19,15 +19,22 @@
 
 namespace nmc::detail {
 
+// A node of the decoded tree: a coefficient, or (coded = false) only an
+// ancestor of one. A node list holds every node of the union of the three
+// components' materialized trees in key order (level by level, index order
+// within a level), so parents precede children and the nodes of levels
+// >= L form a suffix.
 struct NodeValue {
-  std::uint64_t key = 0;  // node_key(level, index) of the edge tree
-  Vec3d value;            // frame components (n, t1, t2), model units
+  std::uint64_t key = 0;            // node_key(level, index) of the edge tree
+  std::uint32_t parent = 0xffffffffu; // position of the parent node in the list (roots: none)
+  bool coded = false;               // some component is significant (value may still be 0)
+  Vec3d value;                      // frame components (n, t1, t2), model units
 };
 
 struct ReconstructionInput {
   const TriangleMesh* base = nullptr;  // decoded base: connectivity + level-0 (scale) points
   WaveletTransform transform = WaveletTransform::Butterfly;
-  std::vector<NodeValue> nodes;        // non-zero coefficients, any order (sorted inside)
+  std::vector<NodeValue> nodes;        // a node list as collect_values() gives (checked inside)
   double flatness_abs = 0;             // split a leaf while its Butterfly offset exceeds this (<= 0: off)
   int max_level = 0;                   // no face finer than this level
   std::uint64_t max_faces = 0;         // flatness stops before a level would exceed this many faces

@@ -67,43 +67,47 @@ std::vector<NodeValue> collect_values(const ZerotreeState& state, double step, b
   // by level. Within a level, key order is index order, i.e. the order of
   // the parents followed by the slot, and children are stored by slot
   // (trap 5): so emitting each level's nodes in parent order, slot by slot,
-  // yields the values sorted by key without a sort. A cursor holds one
-  // potential node and its materialized id in each component (or kNoNode).
+  // yields the node list in key order without a sort. A cursor holds one
+  // potential node, its materialized id in each component (or kNoNode) and
+  // the position of its parent in the output.
   struct Cursor {
     std::uint64_t index;
+    std::uint32_t parent;
     std::array<std::uint32_t, kComponents> id;
   };
-  std::size_t significant = 0;
-  for (int c = 0; c < kComponents; ++c) significant = std::max(significant, state.comp[c].lsp.size());
+  std::size_t largest = 0;
+  for (int c = 0; c < kComponents; ++c) largest = std::max(largest, state.comp[c].nodes.size());
   std::vector<NodeValue> values;
-  values.reserve(significant);  // at least the largest component's count (no reallocation when one dominates)
+  values.reserve(largest);  // the union has at least the largest component's nodes
   std::vector<Cursor> level_nodes, next;
   const std::size_t roots = state.layout.root_boundary.size();
   level_nodes.reserve(roots);
   for (std::size_t r = 0; r < roots; ++r) {
     const auto id = static_cast<std::uint32_t>(r);  // roots are nodes 0..E0-1 of every component
-    level_nodes.push_back({r, {id, id, id}});
+    level_nodes.push_back({r, kNoNode, {id, id, id}});
   }
   for (int level = 0; !level_nodes.empty(); ++level) {
     next.clear();
     for (const Cursor& cur : level_nodes) {
-      bool any = false;
-      Vec3d value;
+      NodeValue out;
+      out.key = node_key(level, cur.index);
+      out.parent = cur.parent;
       int children = 0;
       for (int c = 0; c < kComponents; ++c) {
-        if (cur.id[static_cast<std::size_t>(c)] == kNoNode) continue;
         const std::uint32_t id = cur.id[static_cast<std::size_t>(c)];
+        if (id == kNoNode) continue;
         const ZtNode& n = state.comp[c].nodes[id];
         if (n.first_child != kNoNode) children = std::max(children, static_cast<int>(n.num_children));
         if (n.lsp == kNoNode) continue;
         const LspEntry& e = state.comp[c].lsp[n.lsp];
         const double magnitude = estimate(e.mag, e.plane) * step / level_weight(e.level, weighting);
-        value[c] = e.negative ? -magnitude : magnitude;
-        any = true;
+        out.value[c] = e.negative ? -magnitude : magnitude;
+        out.coded = true;
       }
-      if (any) values.push_back({node_key(level, cur.index), value});
+      const auto position = static_cast<std::uint32_t>(values.size());
+      values.push_back(out);
       for (int slot = 0; slot < children; ++slot) {
-        Cursor child{cur.index * 4 + static_cast<std::uint64_t>(slot), {kNoNode, kNoNode, kNoNode}};
+        Cursor child{cur.index * 4 + static_cast<std::uint64_t>(slot), position, {kNoNode, kNoNode, kNoNode}};
         for (int c = 0; c < kComponents; ++c) {
           if (cur.id[static_cast<std::size_t>(c)] == kNoNode) continue;
           const ZtNode& n = state.comp[c].nodes[cur.id[static_cast<std::size_t>(c)]];
