@@ -46,7 +46,7 @@ Result<Reconstruction> reconstruct_stream(const NmcHeader& header, const Triangl
   // The nodes of levels >= max_level are a suffix of the key-ordered list.
   if (max_level < header.depth)
     values.erase(std::partition_point(values.begin(), values.end(),
-                                      [&](const NodeValue& v) { return key_level(v.key) < max_level; }),
+                                      [&](const NodeValue& v) { return v.level < max_level; }),
                  values.end());
   TriangleMesh base;
   base.triangles = base_connectivity.triangles;

@@ -36,7 +36,7 @@ class TreeGrower {
   // Makes the odd vertex of node u exist; returns it and the tail of the
   // node's directed edge.
   Result<std::pair<std::uint32_t, std::uint32_t>> make_vertex(std::uint32_t u) {
-    const int level = key_level(nodes_[u].key);
+    const int level = nodes_[u].level;
     NMC_ASSIGN_OR_RETURN(TreeEdge e, locate(u));
     std::uint32_t v = tree_vertex(mesh_, level, e);
     if (v == kNoIndex) {
@@ -64,15 +64,14 @@ class TreeGrower {
   }
 
   Result<TreeEdge> locate(std::uint32_t u) {
-    const int level = key_level(nodes_[u].key);
-    const std::uint64_t index = key_index(nodes_[u].key);
+    const int level = nodes_[u].level;
     if (level == 0) {
-      if (index >= roots_.size()) return corrupt("root index out of range");
-      return roots_[index];
+      if (nodes_[u].link >= roots_.size()) return corrupt("root index out of range");
+      return roots_[nodes_[u].link];
     }
     if (edges_[u].valid()) return edges_[u];
-    const int slot = static_cast<int>(index & 3u);
-    const std::uint32_t parent = nodes_[u].parent;
+    const int slot = nodes_[u].slot;
+    const std::uint32_t parent = nodes_[u].link;
     NMC_ASSIGN_OR_RETURN(TreeEdge p, locate(parent));
     if (slot <= 1) {
       const EdgeRef l = tree_side(mesh_, level - 1, p, 0), r = tree_side(mesh_, level - 1, p, 1);
@@ -91,16 +90,16 @@ class TreeGrower {
 
   // Makes the face on `side` of node u exist.
   Status ensure_side(std::uint32_t u, int side) {
-    const int level = key_level(nodes_[u].key);
+    const int level = nodes_[u].level;
     NMC_ASSIGN_OR_RETURN(TreeEdge e, locate(u));
     if (tree_side(mesh_, level, e, side).valid()) return ok_status();
     if (level == 0) return corrupt("a node needs a face beyond the mesh boundary");
-    const int slot = static_cast<int>(key_index(nodes_[u].key) & 3u);
+    const int slot = nodes_[u].slot;
     // Slots 2 and 3 lie inside one split face: both their faces exist. The
     // halves run along the parent: their missing side is a child of the
     // parent's face on the same side.
     if (slot >= 2) return Status(StatusCode::Internal, "reconstruct: interior child without a face");
-    const std::uint32_t parent = nodes_[u].parent;
+    const std::uint32_t parent = nodes_[u].link;
     NMC_RETURN_IF_ERROR(ensure_side(parent, side));
     NMC_ASSIGN_OR_RETURN(TreeEdge p, locate(parent));
     NMC_RETURN_IF_ERROR(split_side(level - 1, p, side, false));
@@ -117,18 +116,17 @@ class TreeGrower {
 };
 
 // The node list invariant of reconstruct.h: every non-root node's parent
-// comes earlier and is the node (level - 1, index / 4); levels never
-// decrease. The grower's recursion relies on it.
+// comes earlier, one level up; levels never decrease; slots are 0..3. The
+// grower's recursion relies on it.
 bool valid_node_list(const std::vector<NodeValue>& nodes) {
   if (nodes.size() >= kNoIndex) return false;
   int previous_level = 0;
   for (std::size_t u = 0; u < nodes.size(); ++u) {
     const NodeValue& n = nodes[u];
-    const int level = key_level(n.key);
-    if (level < previous_level) return false;
-    previous_level = level;
-    if (level == 0) continue;
-    if (n.parent >= u || nodes[n.parent].key != node_key(level - 1, key_index(n.key) >> 2)) return false;
+    if (n.level < previous_level || n.slot > 3) return false;
+    previous_level = n.level;
+    if (n.level == 0) continue;
+    if (n.link >= u || nodes[n.link].level + 1 != n.level) return false;
   }
   return true;
 }
@@ -215,57 +213,67 @@ Result<Reconstruction> reconstruct(ReconstructionInput in) {
 
   // Phase A: the structure the coefficients need.
   if (!valid_node_list(in.nodes)) return Status(StatusCode::Internal, "reconstruct: malformed node list");
-  struct VertexValue {
+  // Per coded node, in list order: its vertex and the tail of its edge.
+  struct VertexRef {
     std::uint32_t vertex, tail;
-    Vec3d value;
   };
-  std::vector<VertexValue> vertex_values;
-  vertex_values.reserve(static_cast<std::size_t>(
+  std::vector<VertexRef> vertex_refs;
+  vertex_refs.reserve(static_cast<std::size_t>(
       std::count_if(in.nodes.begin(), in.nodes.end(), [](const NodeValue& n) { return n.coded; })));
   {
     TreeGrower grower(mesh, in.nodes, in.max_faces);
     for (std::uint32_t u = 0; u < in.nodes.size(); ++u) {
       const NodeValue& node = in.nodes[u];
       if (!node.coded) continue;
-      const int level = key_level(node.key);
-      if (level >= kMaxLevels - 1) return corrupt("node level out of range");
+      if (node.level >= kMaxLevels - 1) return corrupt("node level out of range");
       NMC_ASSIGN_OR_RETURN(auto vt, grower.make_vertex(u));
-      vertex_values.push_back({vt.first, vt.second, node.value});
+      vertex_refs.push_back({vt.first, vt.second});
     }
   }
   if (total_faces(mesh) > in.max_faces) return resource_limit("reconstruct: hierarchy exceeds the face limit");
   std::vector<std::uint32_t> map1 = mesh.canonicalize();
-  WaveletCoefficients coefficients;
-  coefficients.scale = in.base->positions;
-  auto fill_details = [&](const std::vector<std::uint32_t>& old_to_new) {
-    coefficients.details.assign(mesh.num_vertices() - v0, Vec3d{});
-    for (const VertexValue& vv : vertex_values) {
-      const std::uint32_t v = old_to_new[vv.vertex];
-      const double sign = frame_sign(mesh, v, old_to_new[vv.tail]);
-      coefficients.details[v - v0] = {vv.value.x, sign * vv.value.y, sign * vv.value.z};
+  // One array holds the coefficients (scale points, then one detail per odd
+  // vertex) and, after the in-place inverse transform, the positions.
+  auto fill_coefficients = [&](const std::vector<std::uint32_t>& old_to_new) {
+    std::vector<Vec3d> data(mesh.num_vertices());
+    std::copy(in.base->positions.begin(), in.base->positions.end(), data.begin());
+    std::size_t i = 0;
+    for (const NodeValue& node : in.nodes) {
+      if (!node.coded) continue;
+      const VertexRef& r = vertex_refs[i++];
+      const std::uint32_t v = old_to_new[r.vertex];
+      const double sign = frame_sign(mesh, v, old_to_new[r.tail]);
+      data[v] = {node.value.x, sign * node.value.y, sign * node.value.z};
     }
+    return data;
   };
-  fill_details(map1);
-  std::vector<Vec3d> positions = inverse_transform(mesh, coefficients, in.transform);
+  const bool flatness_pass = in.flatness_abs > 0 && in.max_level > 0;
+  std::vector<Vec3d> positions = fill_coefficients(map1);
+  if (!flatness_pass) {  // only a second transform needs these again
+    std::vector<NodeValue>().swap(in.nodes);
+    std::vector<VertexRef>().swap(vertex_refs);
+    std::vector<std::uint32_t>().swap(map1);
+  }
+  inverse_transform_in_place(mesh, positions, in.transform);
 
   // Phase B: flatness, with zero details.
-  if (in.flatness_abs > 0 && in.max_level > 0) {
+  if (flatness_pass) {
     const std::size_t before = mesh.num_vertices();
     NMC_RETURN_IF_ERROR(refine_by_flatness(mesh, positions, in));
     if (mesh.num_vertices() != before) {
-      for (VertexValue& vv : vertex_values) {
-        vv.vertex = map1[vv.vertex];
-        vv.tail = map1[vv.tail];
+      for (VertexRef& r : vertex_refs) {
+        r.vertex = map1[r.vertex];
+        r.tail = map1[r.tail];
       }
       std::vector<std::uint32_t> map2 = mesh.canonicalize();
-      fill_details(map2);
-      positions = inverse_transform(mesh, coefficients, in.transform);
+      positions = fill_coefficients(map2);
+      inverse_transform_in_place(mesh, positions, in.transform);
     }
   }
   Reconstruction out;
   out.hierarchy_vertices = mesh.num_vertices();
   out.depth = mesh.depth();
-  out.mesh = mesh.extract(positions);
+  out.mesh = mesh.extract(std::move(positions));
   return out;
 }
 

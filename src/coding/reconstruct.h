@@ -23,12 +23,13 @@ namespace nmc::detail {
 // ancestor of one. A node list holds every node of the union of the three
 // components' materialized trees in key order (level by level, index order
 // within a level), so parents precede children and the nodes of levels
-// >= L form a suffix.
+// >= L form a suffix. 32 bytes: the list is live while the hierarchy grows.
 struct NodeValue {
-  std::uint64_t key = 0;            // node_key(level, index) of the edge tree
-  std::uint32_t parent = 0xffffffffu; // position of the parent node in the list (roots: none)
-  bool coded = false;               // some component is significant (value may still be 0)
-  Vec3d value;                      // frame components (n, t1, t2), model units
+  std::uint32_t link = 0;  // level 0: the root index (base edge); else the parent's position in the list
+  std::uint8_t level = 0;
+  std::uint8_t slot = 0;   // the child slot under the parent (edge_tree.h): index = 4 * parent index + slot
+  bool coded = false;      // some component is significant (value may still be 0)
+  Vec3d value;             // frame components (n, t1, t2), model units
 };
 
 struct ReconstructionInput {

@@ -56,6 +56,15 @@ ZerotreeDecoded decode_zerotree(const ZerotreeLayout& layout, std::span<const st
   out.state.init(layout);
   DecoderIo io(payload, complete, node_budget, tally);
   out.result = run_zerotree(out.state, io);
+  // Only the nodes and the LSP are read afterwards (collect_values): free the
+  // pass lists and the growth slack of the others (up to half of them) now,
+  // one vector at a time, before the decoder builds its output beside them.
+  for (ComponentState& c : out.state.comp) {
+    std::vector<std::uint32_t>().swap(c.lip);
+    std::vector<LisEntry>().swap(c.lis);
+    c.nodes.shrink_to_fit();
+    c.lsp.shrink_to_fit();
+  }
   out.bytes_used = io.coder().bytes_used();
   out.planes_completed = io.planes();
   for (int p = 0; p < 4; ++p) out.part_bytes[p] = io.cost_bytes(p);
@@ -67,34 +76,38 @@ std::vector<NodeValue> collect_values(const ZerotreeState& state, double step, b
   // by level. Within a level, key order is index order, i.e. the order of
   // the parents followed by the slot, and children are stored by slot
   // (trap 5): so emitting each level's nodes in parent order, slot by slot,
-  // yields the node list in key order without a sort. A cursor holds one
-  // potential node, its materialized id in each component (or kNoNode) and
-  // the position of its parent in the output.
-  struct Cursor {
-    std::uint64_t index;
-    std::uint32_t parent;
-    std::array<std::uint32_t, kComponents> id;
-  };
+  // yields the node list in key order without a sort. A cursor holds a
+  // node's materialized id in each component (or kNoNode); the cursors of a
+  // level map one to one, in order, onto that level's segment of the output
+  // (a node is appended when its parent is visited).
+  using Cursor = std::array<std::uint32_t, kComponents>;
   std::size_t largest = 0;
   for (int c = 0; c < kComponents; ++c) largest = std::max(largest, state.comp[c].nodes.size());
   std::vector<NodeValue> values;
-  values.reserve(largest);  // the union has at least the largest component's nodes
+  // The union has at least the largest component's nodes, and the three
+  // trees mostly overlap: the margin usually avoids a reallocation (a peak).
+  values.reserve(largest + largest / 4);
   std::vector<Cursor> level_nodes, next;
   const std::size_t roots = state.layout.root_boundary.size();
   level_nodes.reserve(roots);
   for (std::size_t r = 0; r < roots; ++r) {
     const auto id = static_cast<std::uint32_t>(r);  // roots are nodes 0..E0-1 of every component
-    level_nodes.push_back({r, kNoNode, {id, id, id}});
+    level_nodes.push_back({id, id, id});
+    NodeValue root;
+    root.link = id;
+    values.push_back(root);
   }
-  for (int level = 0; !level_nodes.empty(); ++level) {
+  for (std::size_t level_begin = 0; !level_nodes.empty();) {
     next.clear();
-    for (const Cursor& cur : level_nodes) {
-      NodeValue out;
-      out.key = node_key(level, cur.index);
-      out.parent = cur.parent;
+    const std::size_t level_end = values.size();
+    for (std::size_t i = 0; i < level_nodes.size(); ++i) {
+      const Cursor& cur = level_nodes[i];
+      const auto position = static_cast<std::uint32_t>(level_begin + i);
+      NodeValue& out = values[position];
+      const std::uint8_t level = out.level;
       int children = 0;
       for (int c = 0; c < kComponents; ++c) {
-        const std::uint32_t id = cur.id[static_cast<std::size_t>(c)];
+        const std::uint32_t id = cur[static_cast<std::size_t>(c)];
         if (id == kNoNode) continue;
         const ZtNode& n = state.comp[c].nodes[id];
         if (n.first_child != kNoNode) children = std::max(children, static_cast<int>(n.num_children));
@@ -104,19 +117,23 @@ std::vector<NodeValue> collect_values(const ZerotreeState& state, double step, b
         out.value[c] = e.negative ? -magnitude : magnitude;
         out.coded = true;
       }
-      const auto position = static_cast<std::uint32_t>(values.size());
-      values.push_back(out);
       for (int slot = 0; slot < children; ++slot) {
-        Cursor child{cur.index * 4 + static_cast<std::uint64_t>(slot), position, {kNoNode, kNoNode, kNoNode}};
+        Cursor child{kNoNode, kNoNode, kNoNode};
         for (int c = 0; c < kComponents; ++c) {
-          if (cur.id[static_cast<std::size_t>(c)] == kNoNode) continue;
-          const ZtNode& n = state.comp[c].nodes[cur.id[static_cast<std::size_t>(c)]];
+          if (cur[static_cast<std::size_t>(c)] == kNoNode) continue;
+          const ZtNode& n = state.comp[c].nodes[cur[static_cast<std::size_t>(c)]];
           if (n.first_child != kNoNode && slot < n.num_children)
-            child.id[static_cast<std::size_t>(c)] = n.first_child + static_cast<std::uint32_t>(slot);
+            child[static_cast<std::size_t>(c)] = n.first_child + static_cast<std::uint32_t>(slot);
         }
         next.push_back(child);
+        NodeValue node;
+        node.link = position;
+        node.level = static_cast<std::uint8_t>(level + 1);
+        node.slot = static_cast<std::uint8_t>(slot);
+        values.push_back(node);  // `out` may dangle from here on
       }
     }
+    level_begin = level_end;
     level_nodes.swap(next);
   }
   return values;

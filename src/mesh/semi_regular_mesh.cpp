@@ -242,36 +242,85 @@ std::vector<bool> SemiRegularMesh::split_flags() const {
 }
 
 std::vector<std::uint32_t> SemiRegularMesh::canonicalize() {
-  // Rebuild from the base, splitting level by level in the new face order;
-  // the old mesh is closed under the restriction, so no extra split happens
-  // and vertices are created level by level.
-  SemiRegularMesh fresh;
-  fresh.num_base_vertices_ = num_base_vertices_;
-  fresh.levels_.push_back(levels_[0]);
-  fresh.levels_[0].first_child.clear();
-  fresh.birth_.assign(birth_.begin(), birth_.begin() + static_cast<std::ptrdiff_t>(num_base_vertices_));
-  fresh.vertex_flags_.assign(vertex_flags_.begin(), vertex_flags_.begin() + static_cast<std::ptrdiff_t>(num_base_vertices_));
-  fresh.base_valence_ = base_valence_;
-  std::vector<std::uint32_t> old_face(num_faces(0));
+  // The numbering a rebuild from the base would give, splitting level by
+  // level in the new face order, computed by permuting the arrays in place
+  // (one level array at a time, so the temporary memory stays far below a
+  // second hierarchy):
+  // - level 0 keeps its order; the faces of level j+1 are the children of
+  //   the split faces of level j in their new order, four per parent;
+  // - the odd vertices born at level j+1 are numbered as the split faces of
+  //   level j are visited in new order, edges k = 0, 1, 2, each the first
+  //   time it is seen (a rebuild creates it when the first of its two faces
+  //   splits), and that face's edge becomes its parent edge;
+  // - twins, corners and parents are the old ones renumbered: the rebuild
+  //   has the same faces, adjacency and corner order.
+  const std::size_t nv = num_vertices(), v0 = num_base_vertices_;
+  std::vector<std::uint32_t> old_to_new(nv, kNoIndex);
+  for (std::uint32_t v = 0; v < v0; ++v) old_to_new[v] = v;
+  std::vector<std::uint32_t> new_parent_edge(nv - v0, kNoIndex);
+  auto next_vertex = static_cast<std::uint32_t>(v0);
+  std::vector<std::uint32_t> old_face(num_faces(0)), new_face, next_old;
   for (std::uint32_t f = 0; f < old_face.size(); ++f) old_face[f] = f;
-  std::vector<std::uint32_t> old_to_new(num_vertices(), kNoIndex);
-  for (std::uint32_t v = 0; v < num_base_vertices_; ++v) old_to_new[v] = v;
-  for (int level = 0; level + 1 < num_levels(); ++level) {
-    const auto n = static_cast<std::uint32_t>(fresh.num_faces(level));
-    for (std::uint32_t f = 0; f < n; ++f)
-      if (is_split(level, old_face[f])) fresh.split(level, f);
-    std::vector<std::uint32_t> next_old(fresh.num_faces(level + 1), kNoIndex);
-    for (std::uint32_t f = 0; f < n; ++f) {
-      std::uint32_t nc = fresh.first_child(level, f), oc = first_child(level, old_face[f]);
-      if (nc == kNoIndex) continue;
-      for (std::uint32_t j = 0; j < 4; ++j) next_old[nc + j] = oc + j;
-      for (int k = 0; k < 3; ++k)
-        old_to_new[levels_[level + 1].corners[oc + static_cast<std::uint32_t>(k)][1]] =
-            fresh.levels_[level + 1].corners[nc + static_cast<std::uint32_t>(k)][1];
+  for (int level = 0; level < num_levels(); ++level) {
+    Level& lv = levels_[static_cast<std::size_t>(level)];
+    const auto n = static_cast<std::uint32_t>(lv.corners.size());
+    new_face.assign(n, kNoIndex);
+    for (std::uint32_t f = 0; f < n; ++f) new_face[old_face[f]] = f;
+    {
+      std::vector<Triangle> corners(n);
+      for (std::uint32_t f = 0; f < n; ++f)
+        for (int k = 0; k < 3; ++k) corners[f][k] = old_to_new[lv.corners[old_face[f]][k]];
+      lv.corners = std::move(corners);
     }
-    old_face = std::move(next_old);
+    {
+      std::vector<std::array<std::uint32_t, 3>> twins(n);
+      for (std::uint32_t f = 0; f < n; ++f)
+        for (int k = 0; k < 3; ++k) {
+          const std::uint32_t t = lv.twins[old_face[f]][k];
+          twins[f][k] = t == kNoIndex ? kNoIndex : (new_face[t >> 2] << 2 | (t & 3u));
+        }
+      lv.twins = std::move(twins);
+    }
+    {
+      std::vector<std::uint8_t> boundary(n);
+      for (std::uint32_t f = 0; f < n; ++f) boundary[f] = lv.boundary[old_face[f]];
+      lv.boundary = std::move(boundary);
+    }
+    if (level + 1 == num_levels()) {
+      lv.first_child.clear();  // the finest level has no children (as after a rebuild)
+      break;
+    }
+    Level& nxt = levels_[static_cast<std::size_t>(level) + 1];
+    std::vector<std::uint32_t> first_child(n, kNoIndex), group_parent;
+    next_old.clear();
+    for (std::uint32_t f = 0; f < n; ++f) {
+      const std::uint32_t oc = lv.first_child[old_face[f]];
+      if (oc == kNoIndex) continue;
+      first_child[f] = static_cast<std::uint32_t>(next_old.size());
+      group_parent.push_back(f);
+      for (std::uint32_t j = 0; j < 4; ++j) next_old.push_back(oc + j);
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t m = nxt.corners[oc + static_cast<std::uint32_t>(k)][1];
+        if (old_to_new[m] != kNoIndex) continue;
+        old_to_new[m] = next_vertex;
+        new_parent_edge[next_vertex - v0] = f << 2 | static_cast<std::uint32_t>(k);
+        ++next_vertex;
+      }
+    }
+    lv.first_child = std::move(first_child);
+    nxt.group_parent = std::move(group_parent);
+    old_face.swap(next_old);
   }
-  *this = std::move(fresh);
+  {
+    std::vector<std::uint8_t> birth(nv), flags(nv);
+    for (std::size_t v = 0; v < nv; ++v) {
+      birth[old_to_new[v]] = birth_[v];
+      flags[old_to_new[v]] = vertex_flags_[v];
+    }
+    birth_ = std::move(birth);
+    vertex_flags_ = std::move(flags);
+  }
+  parent_edge_ = std::move(new_parent_edge);
   shrink_to_fit();
   return old_to_new;
 }
@@ -373,12 +422,33 @@ void SemiRegularMesh::close_leaf(int level, std::uint32_t f, std::vector<Triangl
   }
 }
 
+void SemiRegularMesh::extract_into(std::vector<Triangle>& out) const {
+  for (int level = 0; level < num_levels(); ++level)
+    for (std::uint32_t f = 0; f < num_faces(level); ++f)
+      if (!is_split(level, f)) close_leaf(level, f, out, num_levels());
+}
+
 TriangleMesh SemiRegularMesh::extract(std::span<const Vec3d> positions) const {
   TriangleMesh mesh;
   mesh.positions.assign(positions.begin(), positions.end());
+  extract_into(mesh.triangles);
+  return mesh;
+}
+
+TriangleMesh SemiRegularMesh::extract(std::vector<Vec3d>&& positions) const {
+  // A leaf with c split edges gives 1, 2, 3 or 4 triangles for c = 0..3.
+  std::size_t count = 0;
   for (int level = 0; level < num_levels(); ++level)
-    for (std::uint32_t f = 0; f < num_faces(level); ++f)
-      if (!is_split(level, f)) close_leaf(level, f, mesh.triangles, num_levels());
+    for (std::uint32_t f = 0; f < num_faces(level); ++f) {
+      if (is_split(level, f)) continue;
+      std::size_t split_edges = 0;
+      for (int k = 0; k < 3; ++k) split_edges += midpoint(level, f, k) != kNoIndex;
+      count += 1 + split_edges;
+    }
+  TriangleMesh mesh;
+  mesh.positions = std::move(positions);
+  mesh.triangles.reserve(count);
+  extract_into(mesh.triangles);
   return mesh;
 }
 

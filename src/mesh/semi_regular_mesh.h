@@ -150,6 +150,9 @@ class SemiRegularMesh {
   // adaptive extraction keeps vertex ids; the level cut keeps the vertices it
   // uses, in id order.
   TriangleMesh extract(std::span<const Vec3d> positions) const;
+  // The same, taking over `positions` (no copy) and sizing the triangles
+  // exactly (a counting pass), for callers that bound their peak memory.
+  TriangleMesh extract(std::vector<Vec3d>&& positions) const;
   TriangleMesh extract_level(int level, std::span<const Vec3d> positions) const;
 
   // Bytes held by the hierarchy (not counting positions).
@@ -170,6 +173,7 @@ class SemiRegularMesh {
   void shrink_to_fit();
   void ensure_ring(int level, std::uint32_t f, int corner);
   void close_leaf(int level, std::uint32_t f, std::vector<Triangle>& out, int max_level) const;
+  void extract_into(std::vector<Triangle>& out) const;
 
   std::vector<Level> levels_;
   std::size_t num_base_vertices_ = 0;

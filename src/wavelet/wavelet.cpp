@@ -47,7 +47,41 @@ void inverse_level_with(const SemiRegularMesh& mesh, int level, WaveletTransform
   }
 }
 
+// One level of the in-place inverse: the odd vertices of the level hold
+// their details on entry. Their predictions and frames read only ids below
+// v_begin; Butterfly leaves those unchanged, so it reads `data` directly,
+// and only Loop (which moves the even vertices) needs a copy of them.
+void inverse_level_in_place(const SemiRegularMesh& mesh, int level, WaveletTransform transform,
+                            std::span<const std::size_t> offsets, std::vector<Vec3d>& data, Stencil& scratch) {
+  const std::size_t v_begin = offsets[static_cast<std::size_t>(level)];
+  const std::size_t v_end = offsets[static_cast<std::size_t>(level) + 1];
+  std::vector<Vec3d> loop_coarse;
+  std::span<const Vec3d> coarse(data.data(), v_begin);
+  if (transform == WaveletTransform::Loop) {
+    loop_coarse.assign(data.begin(), data.begin() + static_cast<std::ptrdiff_t>(v_begin));
+    coarse = loop_coarse;
+    const std::vector<EvenHandle> handles = even_handles(mesh, level, v_begin);
+    for (std::size_t v = 0; v < v_begin; ++v) {
+      if (handles[v].face == kNoIndex) continue;  // not refined: identity row
+      loop_even_stencil(mesh, level, handles[v].face, handles[v].corner, scratch);
+      data[v] = apply_stencil(scratch, coarse);
+    }
+  }
+  for (std::size_t v = v_begin; v < v_end; ++v) {
+    const EdgeRef e = mesh.parent_edge(static_cast<std::uint32_t>(v));
+    const Vec3d p = predict(mesh, level, e, transform, coarse, scratch);
+    const Frame frame = local_frame(mesh, level, e, coarse);
+    data[v] = p + frame.to_global(data[v]);
+  }
+}
+
 }  // namespace
+
+void inverse_transform_in_place(const SemiRegularMesh& mesh, std::vector<Vec3d>& data, WaveletTransform transform) {
+  const std::vector<std::size_t> offsets = level_vertex_offsets(mesh);
+  Stencil scratch;
+  for (int level = 0; level < mesh.depth(); ++level) inverse_level_in_place(mesh, level, transform, offsets, data, scratch);
+}
 
 void inverse_level(const SemiRegularMesh& mesh, int level, WaveletTransform transform,
                    std::vector<Vec3d>& level_positions, std::span<const Vec3d> details) {

@@ -47,6 +47,12 @@ Result<WaveletCoefficients> forward_transform(const SemiRegularMesh& mesh, std::
 std::vector<Vec3d> inverse_transform(const SemiRegularMesh& mesh, const WaveletCoefficients& coefficients,
                                      WaveletTransform transform);
 
+// The inverse transform in place: `data` holds one entry per vertex, the
+// scale points at ids [0, V_0) and the details (as `details` above) at the
+// odd vertices' ids; on exit, the positions. Same results as
+// inverse_transform(), with one array instead of three.
+void inverse_transform_in_place(const SemiRegularMesh& mesh, std::vector<Vec3d>& data, WaveletTransform transform);
+
 // One inverse step: `level_positions` holds the level-j positions of ids
 // [0, V_j) on entry and the level-(j+1) positions of ids [0, V_{j+1}) on
 // exit. `details` is indexed as WaveletCoefficients::details.
