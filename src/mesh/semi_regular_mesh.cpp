@@ -4,6 +4,7 @@
 #include "mesh/semi_regular_mesh.h"
 
 #include <algorithm>
+#include <bit>
 #include <string>
 #include <unordered_map>
 
@@ -155,6 +156,10 @@ std::uint32_t SemiRegularMesh::new_vertex(int level, EdgeRef parent, bool bounda
 void SemiRegularMesh::ensure_ring(int level, std::uint32_t f, int corner) {
   if (level == 0) return;
   const std::uint32_t v = levels_[level].corners[f][corner];
+  // Faces are never removed, so once every level face around v exists the
+  // call is a no-op for this level and all coarser ones (their parents are
+  // split): the highest such level is cached in v's flags.
+  if ((vertex_flags_[v] >> kRingShift) >= level) return;
   const std::uint32_t p = parent(level, f);
   if (birth_[v] < level) {
     // v is even: f is p's corner child at v, and the faces of `level` around
@@ -174,6 +179,7 @@ void SemiRegularMesh::ensure_ring(int level, std::uint32_t f, int corner) {
     std::uint32_t g = neighbor(level - 1, e.face, e.k);
     if (g != kNoIndex) split(level - 1, g);
   }
+  vertex_flags_[v] = static_cast<std::uint8_t>((vertex_flags_[v] & kBoundaryFlag) | (level << kRingShift));
 }
 
 void SemiRegularMesh::split(int level, std::uint32_t f) {
@@ -436,18 +442,22 @@ TriangleMesh SemiRegularMesh::extract(std::span<const Vec3d> positions) const {
 }
 
 TriangleMesh SemiRegularMesh::extract(std::vector<Vec3d>&& positions) const {
-  // A leaf with c split edges gives 1, 2, 3 or 4 triangles for c = 0..3.
-  std::size_t count = 0;
-  for (int level = 0; level < num_levels(); ++level)
-    for (std::uint32_t f = 0; f < num_faces(level); ++f) {
-      if (is_split(level, f)) continue;
-      std::size_t split_edges = 0;
-      for (int k = 0; k < 3; ++k) split_edges += midpoint(level, f, k) != kNoIndex;
-      count += 1 + split_edges;
-    }
+  // The extracted mesh is a crack-free triangulation of the base's surface
+  // that uses every vertex, so Euler's formula gives its size: with
+  // 3F = 2E - B and V - E + F = chi, F = 2V - 2 chi - B, where B (boundary
+  // edges) is the number of boundary vertices (the boundary is a union of
+  // cycles) and chi = V0 - E0 + F0 is the base's Euler characteristic. A
+  // hint only: the output does not depend on it.
+  std::int64_t boundary = 0, base_boundary_edges = 0;
+  for (std::uint8_t flags : vertex_flags_) boundary += flags & kBoundaryFlag;
+  for (std::uint8_t bits : levels_[0].boundary) base_boundary_edges += std::popcount(static_cast<unsigned>(bits));
+  const auto f0 = static_cast<std::int64_t>(num_faces(0));
+  const std::int64_t e0 = (3 * f0 + base_boundary_edges) / 2;
+  const std::int64_t chi = static_cast<std::int64_t>(num_base_vertices_) - e0 + f0;
+  const std::int64_t count = 2 * static_cast<std::int64_t>(num_vertices()) - 2 * chi - boundary;
   TriangleMesh mesh;
   mesh.positions = std::move(positions);
-  mesh.triangles.reserve(count);
+  if (count > 0) mesh.triangles.reserve(static_cast<std::size_t>(count));
   extract_into(mesh.triangles);
   return mesh;
 }

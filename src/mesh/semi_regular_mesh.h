@@ -160,6 +160,9 @@ class SemiRegularMesh {
 
  private:
   static constexpr std::uint8_t kBoundaryFlag = 1;
+  // Vertex flags bits 4..7: a level up to which every face around the vertex
+  // is known to exist (ensure_ring's cache; 0: unknown). Levels < kMaxLevels = 16.
+  static constexpr int kRingShift = 4;
 
   struct Level {
     std::vector<Triangle> corners;
