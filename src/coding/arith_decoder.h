@@ -19,18 +19,28 @@ class ArithDecoder {
   }
 
   int decode(BitModel& model) {
-    const std::uint32_t bound = (range_ >> kProbBits) * model.p0;
+    // The coder state is worked on in locals and stored once: a store to the
+    // model may alias the members (same type), which would otherwise force
+    // reloads on the critical path. Normalizing before the model update is
+    // equivalent (they are independent).
+    std::uint32_t range = range_, code = code_;
+    const std::uint32_t bound = (range >> kProbBits) * model.p0;
     int bit;
-    if (code_ < bound) {
-      range_ = bound;
+    if (code < bound) {
+      range = bound;
       bit = 0;
     } else {
-      code_ -= bound;
-      range_ -= bound;
+      code -= bound;
+      range -= bound;
       bit = 1;
     }
+    while (range < kTopValue) {
+      range <<= 8;
+      code = (code << 8) | next_byte();
+    }
+    range_ = range;
+    code_ = code;
     model.update(bit);
-    normalize();
     return bit;
   }
   int decode_bypass() {

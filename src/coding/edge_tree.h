@@ -39,12 +39,42 @@ struct TreeEdge {
 
 // The face on the left (side 0) or right (side 1) of the directed edge, with
 // the local index of the edge in it, or an invalid ref.
-EdgeRef tree_side(const SemiRegularMesh& mesh, int level, TreeEdge e, int side);
+// (Inline, with tree_child: called per node and per split by the decoder's grower.)
+inline EdgeRef tree_side(const SemiRegularMesh& mesh, int level, TreeEdge e, int side) {
+  // The ref itself has its face on the left of its own direction.
+  const bool own = (side == 0) != e.reversed;
+  return own ? e.ref : mesh.opposite(level, e.ref);
+}
 
 // The child in `slot` (0..3) of node e of `level`, or an invalid TreeEdge if
 // the face it lies in is not split (slots 0/1 need either face split, slot 2
 // the left face, slot 3 the right face).
-TreeEdge tree_child(const SemiRegularMesh& mesh, int level, TreeEdge e, int slot);
+inline TreeEdge tree_child(const SemiRegularMesh& mesh, int level, TreeEdge e, int slot) {
+  const auto u = [](int k) { return static_cast<std::uint32_t>(k); };
+  const auto next3 = [](int k) { return k == 2 ? 0 : k + 1; };
+  const auto prev3 = [](int k) { return k == 0 ? 2 : k - 1; };
+  const EdgeRef left = tree_side(mesh, level, e, 0), right = tree_side(mesh, level, e, 1);
+  const std::uint32_t cl = left.valid() ? mesh.first_child(level, left.face) : kNoIndex;
+  const std::uint32_t cr = right.valid() ? mesh.first_child(level, right.face) : kNoIndex;
+  // In L, edge kl runs a->b; in R, edge kr runs b->a.
+  const int kl = left.k, kr = right.k;
+  switch (slot) {
+    case 0:
+      if (cl != kNoIndex) return {{cl + u(kl), 0}, false};
+      if (cr != kNoIndex) return {{cr + u(next3(kr)), 2}, true};
+      return {};
+    case 1:
+      if (cl != kNoIndex) return {{cl + u(next3(kl)), 2}, false};
+      if (cr != kNoIndex) return {{cr + u(kr), 0}, true};
+      return {};
+    case 2:
+      if (cl != kNoIndex) return {{cl + u(prev3(kl)), 1}, false};
+      return {};
+    default:
+      if (cr != kNoIndex) return {{cr + 3, static_cast<std::uint8_t>(next3(kr))}, false};
+      return {};
+  }
+}
 
 // The odd vertex on e, or kNoIndex.
 inline std::uint32_t tree_vertex(const SemiRegularMesh& mesh, int level, TreeEdge e) {

@@ -209,7 +209,6 @@ Result<Reconstruction> reconstruct(ReconstructionInput in) {
   base_connectivity.triangles = in.base->triangles;
   base_connectivity.positions.resize(in.base->positions.size());
   NMC_ASSIGN_OR_RETURN(SemiRegularMesh mesh, SemiRegularMesh::from_base(base_connectivity));
-  const std::size_t v0 = mesh.num_base_vertices();
 
   // Phase A: the structure the coefficients need.
   if (!valid_node_list(in.nodes)) return Status(StatusCode::Internal, "reconstruct: malformed node list");

@@ -18,9 +18,10 @@ class DecoderIo {
       : coder_(payload, complete), budget_(budget), tally_(tally) {}
 
   int code(BitModel& model, int) {
+    if (!tally_) return coder_.decode(model);
     const BitModel before = model;
     const int bit = coder_.decode(model);
-    if (tally_) cost_[part_] += bit_cost_fixed(before, bit);
+    cost_[part_] += bit_cost_fixed(before, bit);
     return bit;
   }
   bool stop() const { return coder_.exhausted(); }

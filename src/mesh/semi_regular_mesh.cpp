@@ -100,15 +100,6 @@ std::size_t SemiRegularMesh::num_vertices_up_to(int level) const {
   return count;
 }
 
-std::uint32_t SemiRegularMesh::midpoint(int level, std::uint32_t f, int k) const {
-  std::uint32_t c = first_child(level, f);
-  if (c != kNoIndex) return levels_[level + 1].corners[c + static_cast<std::uint32_t>(k)][1];
-  EdgeRef o = opposite(level, {f, static_cast<std::uint8_t>(k)});
-  if (!o.valid()) return kNoIndex;
-  c = first_child(level, o.face);
-  return c == kNoIndex ? kNoIndex : levels_[level + 1].corners[c + o.k][1];
-}
-
 bool SemiRegularMesh::faces_around(int level, std::uint32_t f, int corner, std::vector<std::uint32_t>& out) const {
   out.clear();
   const Level& lv = levels_[level];

@@ -85,7 +85,15 @@ class SemiRegularMesh {
   }
   std::uint32_t parent(int level, std::uint32_t f) const { return levels_[level].group_parent[f / 4]; }
   // The odd vertex on edge k of face f, or kNoIndex if the edge is not split.
-  std::uint32_t midpoint(int level, std::uint32_t f, int k) const;
+  // (Inline: the hierarchy's hottest query, in the decoder's grow and extraction loops.)
+  std::uint32_t midpoint(int level, std::uint32_t f, int k) const {
+    std::uint32_t c = first_child(level, f);
+    if (c != kNoIndex) return levels_[level + 1].corners[c + static_cast<std::uint32_t>(k)][1];
+    const EdgeRef o = opposite(level, {f, static_cast<std::uint8_t>(k)});
+    if (!o.valid()) return kNoIndex;
+    c = first_child(level, o.face);
+    return c == kNoIndex ? kNoIndex : levels_[level + 1].corners[c + o.k][1];
+  }
   // The edge of the neighbour across edge e that runs the other way, or an
   // invalid ref.
   EdgeRef opposite(int level, EdgeRef e) const {
