@@ -48,6 +48,13 @@ inline Vec2 operator*(double s, Vec2 a) { return {s * a.x, s * a.y}; }
 inline double orient(Vec2 a, Vec2 b, Vec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
 
 constexpr double kStretchFactor = 2.0;
+// Barycentric sample points of a leaf face for its refinement key: the edge
+// midpoints, the centroid and the three points halfway between it and the
+// corners (a degree-2 quadrature rule would take six; seven see a bump at
+// the centre too).
+constexpr double kLeafSamples[7][3] = {{0.5, 0.5, 0.0},           {0.0, 0.5, 0.5},           {0.5, 0.0, 0.5},
+                                       {1.0 / 3, 1.0 / 3, 1.0 / 3}, {2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6},
+                                       {1.0 / 6, 1.0 / 6, 2.0 / 3}};
 // Default vertex budget, times the input's vertices. Measured (dinosaur,
 // skull): 1.5x instead of 1x costs nothing up to 2 bpv and gains 1.5-3 dB
 // from 4 bpv on (remesh 63.5 -> 65.9 and 67.7 -> 71.8 dB), the finer
@@ -351,10 +358,10 @@ class Remesher {
   void run(std::vector<Vec3d>& positions, std::vector<char>& non_normal, RemeshStats& stats);
 
  private:
-  // A leaf face waiting to be split: largest squared error first (the sum
-  // over its input vertices, each standing for about the same area, so the
-  // order follows the L2 error); `max_distance` is checked against the
-  // --max-error target.
+  // A leaf face waiting to be split: largest integrated squared distance to
+  // the input first (see leaf()), so the order follows the L2 error;
+  // `max_distance` (its samples and its input vertices) is checked against
+  // the --max-error target.
   struct Leaf {
     double key;
     double max_distance;
@@ -588,7 +595,7 @@ Remesher::Leaf Remesher::leaf(int level, std::uint32_t f) const {
   double worst = 0, sum = 0;
   // Points much farther from the face than its size are where the
   // parameterization is badly stretched: splitting does not bring them
-  // closer, so they do not steer the refinement.
+  // closer, so they do not count.
   const double size2 = std::max({squared_norm(pos[t[1]] - pos[t[0]]), squared_norm(pos[t[2]] - pos[t[1]]),
                                  squared_norm(pos[t[0]] - pos[t[2]])});
   for (std::uint32_t p : points_[level][f]) {
@@ -597,7 +604,27 @@ Remesher::Leaf Remesher::leaf(int level, std::uint32_t f) const {
     worst = std::max(worst, d2);
     sum += d2;
   }
-  out.key = sum;
+  if (!nearest_) {
+    out.key = sum;
+  } else {
+    // The order key is the face's integrated squared distance to the input,
+    // area × the mean over kLeafSamples, the L2 error it adds to the remesh
+    // (remesh-to-input direction). It replaced the sum over the input
+    // vertices assigned to the face by parameter, which is wrong where the
+    // parameterization is compressed: points assigned to a face but lying
+    // beside it kept its key high after every split, and the refinement
+    // spent the budget there (measured, same bases, 1.4x budget: dinosaur
+    // 65.7 -> 72.3 dB, venus 79.0 -> 81.0, horse 76.5 -> 84.0).
+    double s2 = 0;
+    for (const auto& w : kLeafSamples) {
+      const Vec3d q = w[0] * pos[t[0]] + w[1] * pos[t[1]] + w[2] * pos[t[2]];
+      const double d = surface_distance(q);
+      s2 += d * d;
+      worst = std::max(worst, d * d);
+    }
+    const double area = 0.5 * norm(cross(pos[t[1]] - pos[t[0]], pos[t[2]] - pos[t[0]]));
+    out.key = area * s2 / static_cast<double>(std::size(kLeafSamples));
+  }
   out.max_distance = std::sqrt(worst);
   return out;
 }

@@ -54,7 +54,18 @@ double quality(Vec3d a, Vec3d b, Vec3d c) {
   return s > 0 ? 2.0 * std::sqrt(3.0) * area2 / s : 0.0;
 }
 
-constexpr double kMinQuality = 0.05;   // refuse sliver faces
+// Refuse faces of lower quality (4√3·area / Σ edge²). The base triangles'
+// shape is the parameterization's: a thin base face stretches its region,
+// and the remesh over it is poor. Measured (remesh PSNR, 1.4x budget,
+// automatic base size): 0.05 -> 0.2 gives feline 67.8 -> 79.2 dB, bunny
+// 73.1 -> 76.5, armadillo-43k 70.7 -> 73.0, venus 81.0 -> 81.9, horse 84.0 ->
+// 83.5; 0.12 and 0.27 are worse on feline (73.9, 69.8), 0.35 worse on most.
+constexpr double kMinQuality = 0.2;
+// Where no collapse meets kMinQuality before the target size (iso-surfaces
+// full of slivers: the molecule stops at 2,234 of 20,584 vertices), the
+// simplification goes on with this limit: a base that large costs more
+// bytes than a low-rate stream holds.
+constexpr double kFallbackMinQuality = 0.05;
 constexpr double kMinNormalDot = 0.2;  // new face normal vs the one it replaces (cos ~78°)
 
 class Simplifier {
@@ -90,6 +101,7 @@ class Simplifier {
   std::vector<std::vector<std::uint32_t>> face_points_;
   std::vector<BaseParam> params_;
   std::vector<std::uint32_t> version_;
+  double min_quality_ = kMinQuality;  // the sliver limit of the current pass (see run())
   std::priority_queue<Candidate> queue_;
   std::size_t collapses_ = 0;
 };
@@ -219,7 +231,7 @@ bool Simplifier::try_collapse(std::uint32_t v, std::uint32_t u, const Ring& ring
     Vec3d n_old = cross(in_.positions[t[1]] - in_.positions[t[0]], in_.positions[t[2]] - in_.positions[t[0]]);
     double ln = norm(n_new), lo = norm(n_old);
     if (!(ln > 0) || !(lo > 0) || dot(n_new, n_old) < kMinNormalDot * ln * lo) return false;
-    if (quality(p0, p1, p2) < kMinQuality) return false;
+    if (quality(p0, p1, p2) < min_quality_) return false;
     new_faces.push_back({f, nt});
   }
   // Relocate every parameterized point of the star (and v) into the fan.
@@ -367,30 +379,43 @@ Status Simplifier::run(BaseDomain& out) {
   for (std::uint32_t v = 0; v < nv; ++v) push_best(v);
   std::size_t alive_count = nv;
   Ring ring;
-  while (alive_count > target && !queue_.empty()) {
-    Candidate c = queue_.top();
-    queue_.pop();
-    if (!alive_[c.v] || c.version != version_[c.v]) continue;
-    if (!ring_of(c.v, ring)) continue;
-    bool done = alive_[c.u] && try_collapse(c.v, c.u, ring);
-    if (!done) {
-      // Try the other neighbours, cheapest first.
-      std::vector<std::pair<double, std::uint32_t>> others;
-      for (std::uint32_t u : ring.vertices) {
-        if (u == c.u) continue;
-        Quadric q = quadric_[c.v];
-        q += quadric_[u];
-        others.push_back({q.eval(in_.positions[u]), u});
-      }
-      std::sort(others.begin(), others.end());
-      for (const auto& [cost, u] : others)
-        if (try_collapse(c.v, u, ring)) {
-          done = true;
-          break;
+  for (double min_quality : {kMinQuality, kFallbackMinQuality}) {
+    if (min_quality != min_quality_) {
+      // Second pass: every vertex left is stuck under the first limit;
+      // queue them all again.
+      min_quality_ = min_quality;
+      for (std::uint32_t v = 0; v < nv; ++v)
+        if (alive_[v]) {
+          ++version_[v];
+          push_best(v);
         }
     }
-    if (done) --alive_count;
-    // else: v is stuck until its neighbourhood changes (its version moves).
+    while (alive_count > target && !queue_.empty()) {
+      Candidate c = queue_.top();
+      queue_.pop();
+      if (!alive_[c.v] || c.version != version_[c.v]) continue;
+      if (!ring_of(c.v, ring)) continue;
+      bool done = alive_[c.u] && try_collapse(c.v, c.u, ring);
+      if (!done) {
+        // Try the other neighbours, cheapest first.
+        std::vector<std::pair<double, std::uint32_t>> others;
+        for (std::uint32_t u : ring.vertices) {
+          if (u == c.u) continue;
+          Quadric q = quadric_[c.v];
+          q += quadric_[u];
+          others.push_back({q.eval(in_.positions[u]), u});
+        }
+        std::sort(others.begin(), others.end());
+        for (const auto& [cost, u] : others)
+          if (try_collapse(c.v, u, ring)) {
+            done = true;
+            break;
+          }
+      }
+      if (done) --alive_count;
+      // else: v is stuck until its neighbourhood changes (its version moves).
+    }
+    if (alive_count <= target) break;
   }
 
   // Compact the base mesh; parameters of the base vertices are corners.

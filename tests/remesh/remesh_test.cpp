@@ -76,11 +76,14 @@ TEST(Simplify, ParameterizationIsValid) {
       double det = (b.bary[1] - a.bary[1]) * (c.bary[2] - a.bary[2]) - (b.bary[2] - a.bary[2]) * (c.bary[1] - a.bary[1]);
       if (det < 0) ++flipped;
     }
-    EXPECT_GT(same_face, s.mesh.triangles.size() / 2);
+    // Enough triangles inside one base face for the flip count to mean
+    // something (the small molecule's base is large next to its input).
+    EXPECT_GT(same_face, s.mesh.triangles.size() / 3);
     std::printf("%s: %zu of %zu same-face parameter triangles flipped\n", s.name, flipped, same_face);
     // Known defect, bounded here: input triangles that straddled two faces
     // of a flattened star can flip (the map is only piecewise affine):
-    // 23 of 3964 on this sliver-rich molecule, none on the smooth shapes.
+    // 23 of 3964 on this sliver-rich molecule before the base's sliver
+    // limit went from 0.05 to 0.2, none on the smooth shapes.
     EXPECT_LE(static_cast<double>(flipped), 0.01 * static_cast<double>(same_face));
   }
 }
