@@ -9,28 +9,16 @@
 #include <filesystem>
 #include <string>
 
+#include "support/cli_support.h"
 #include "support/test_support.h"
 
 namespace nmc {
 namespace {
 
+using test::nmc_cmd;
 using test::run_command;
+using test::run_json;
 namespace fs = std::filesystem;
-
-// Built by appending: GCC 12's -Wrestrict misfires on "'" + std::string at -O2.
-std::string nmc_cmd(const std::string& args) {
-  std::string command = "'";
-  command += test::cli_path();
-  command += "' ";
-  command += args;
-  return command;
-}
-
-nlohmann::json run_json(const std::string& args) {
-  test::CommandResult r = run_command(nmc_cmd(args));
-  EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.err;
-  return nlohmann::json::parse(r.out, nullptr, /*allow_exceptions=*/false);
-}
 
 TEST(Cli, HelpListsSubcommandsAndDefaults) {
   test::CommandResult r = run_command(nmc_cmd("--help"));

@@ -13,21 +13,15 @@
 #include <string>
 #include <vector>
 
+#include "support/cli_support.h"
 #include "support/test_support.h"
 
 namespace nmc {
 namespace {
 
+using test::nmc_cmd;
 using test::run_command;
 namespace fs = std::filesystem;
-
-// Built by appending: GCC 12 warns (-Wrestrict, a false positive) on
-// "'" + std::string at -O2.
-std::string nmc_cmd(const std::string& args) {
-  std::string command(1, '\'');
-  command.append(test::cli_path()).append("' ").append(args);
-  return command;
-}
 
 bool tool_on_path(const std::string& name) {
   return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0;
