@@ -17,7 +17,7 @@ void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string
                  prefix + "stop refining faces whose error is below this (relative to the diagonal; 0: off)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  app.add_option("--max-vertices", options.max_vertices, prefix + "vertex budget (0: 1.4 x the input's vertices)")
+  app.add_option("--max-vertices", options.max_vertices, prefix + "vertex budget (0: 1.49 x the input's vertices)")
       ->capture_default_str();
 }
 

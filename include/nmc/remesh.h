@@ -30,7 +30,7 @@ struct RemeshOptions {
   std::size_t base_vertices = 0;  // 0: automatic (the best of 0.2, 0.33, 0.5, 0.8 × sqrt(V), measured)
   int levels = 6;                 // maximum depth J, [1, 12]
   double max_error = 0;           // stop refining faces below this error (relative to the diagonal); 0: none
-  std::size_t max_vertices = 0;   // vertex budget; 0: 1.4 x the input's referenced vertices
+  std::size_t max_vertices = 0;   // vertex budget; 0: 1.49 x the input's referenced vertices
   bool pierce = true;             // false: every new vertex at its parametric midpoint (MAPS-style remesh)
   bool quiet = true;              // progress on stderr
   Status validate() const;

@@ -57,10 +57,10 @@ constexpr double kLeafSamples[7][3] = {{0.5, 0.5, 0.0},           {0.0, 0.5, 0.5
                                        {1.0 / 6, 1.0 / 6, 2.0 / 3}};
 // Default vertex budget, times the input's vertices. Measured (dinosaur,
 // skull): 1.5x instead of 1x costs nothing up to 2 bpv and gains 1.5-3 dB
-// from 4 bpv on (remesh 63.5 -> 65.9 and 67.7 -> 71.8 dB), the finer
-// details arriving late in the embedded stream; 1.4 keeps inside the
-// "about as many vertices as the input" band (0.7-1.5x).
-constexpr double kDefaultBudgetRatio = 1.4;
+// from 4 bpv on, the finer details arriving late in the embedded stream;
+// 1.49 keeps inside the "about as many vertices as the input" band
+// (0.7-1.5x); 1.4 -> 1.49 measured +0.25 dB on horse and feline.
+constexpr double kDefaultBudgetRatio = 1.49;
 // A fallback vertex farther than this times its parent edge's length from
 // its Butterfly prediction is moved to the nearest hit (see place()) ...
 constexpr double kMaxDetailRatio = 1.0;
