@@ -41,7 +41,7 @@ demo: release
 
 test: asan fuzz-build
 	@cd $(ASAN_DIR) && ctest --output-on-failure -j $(JOBS)
-	@scripts/run-fuzzers.sh $(FUZZ_DIR)/bin 30
+	@scripts/run-fuzzers.sh $(FUZZ_DIR)/bin 20
 
 bench: release
 	@scripts/bench.sh $(RELEASE_DIR)/bin

@@ -27,6 +27,7 @@ struct EncodeArgs {
   double target_psnr = 0;
   int quantization_bits = 20;
   bool no_level_weighting = false;
+  bool keep_tail = false;
   RemeshOptions remesh_options;
   std::size_t metric_samples = 200000;
   bool json = false, quiet = false;
@@ -93,6 +94,35 @@ Result<PrefixQuality> shortest_prefix_for_psnr(const std::vector<std::uint8_t>& 
   }
   return best;
 }
+
+}  // namespace
+
+// See commands.h. The curve's last steps measured on venus (300K samples):
+// 83.08 dB at 78,000 bytes, 83.01 at 81,000, 82.97 at 84,000, 82.94 for the
+// whole 86,831: the last bitplanes refine the remesh's finest details
+// toward the remesh itself, which lies a little farther from the input
+// than a slightly coarser decoding. Candidates: the whole stream and
+// kTailSteps prefixes, each kTailStep of it shorter than the last.
+Result<std::uint64_t> best_tail_cut(const std::vector<std::uint8_t>& stream, std::uint64_t minimum,
+                                    const TriangleMesh& input, std::size_t samples) {
+  constexpr int kTailSteps = 5;
+  constexpr double kTailStep = 0.03;
+  // A prefix must beat the whole stream by this much to replace it (well
+  // above the metric's run-to-run spread, which is zero for a fixed seed,
+  // but a change of the input's sampling would move it by ~0.01 dB).
+  constexpr double kTailMargin = 0.02;
+  NMC_ASSIGN_OR_RETURN(PrefixQuality whole, measure_prefix(stream, stream.size(), input, samples));
+  PrefixQuality best = whole;
+  for (int k = 1; k <= kTailSteps; ++k) {
+    const auto bytes = static_cast<std::uint64_t>(static_cast<double>(stream.size()) * (1.0 - kTailStep * k));
+    if (bytes <= minimum) break;
+    NMC_ASSIGN_OR_RETURN(PrefixQuality q, measure_prefix(stream, bytes, input, samples));
+    if (q.psnr_db > best.psnr_db) best = q;
+  }
+  return best.psnr_db > whole.psnr_db + kTailMargin ? best.bytes : stream.size();
+}
+
+namespace {
 
 int run_encode(const EncodeArgs& args, bool target_given) {
   const auto start = std::chrono::steady_clock::now();
@@ -173,6 +203,15 @@ int run_encode(const EncodeArgs& args, bool target_given) {
     if (q->bytes < stream->bytes.size()) cut = q->bytes;
     seconds["target_search"] = seconds_since(stage_start);
   }
+  if (cut == 0 && input_mesh && !args.keep_tail) {
+    stage_start = std::chrono::steady_clock::now();
+    progress.stage("encode: measuring the stream's tail against the input");
+    const std::uint64_t minimum = stream->parts.header_bytes + stream->parts.base_connectivity_bytes + 1;
+    Result<std::uint64_t> tail = best_tail_cut(stream->bytes, minimum, *input_mesh, args.metric_samples);
+    if (!tail.ok()) return report_error(tail.status().with_prefix(args.input));
+    if (*tail < stream->bytes.size()) cut = *tail;
+    seconds["tail"] = seconds_since(stage_start);
+  }
   if (cut != 0 && cut < stream->bytes.size()) {
     // The encoder's cut writes the same symbols as a decoder's prefix of
     // `cut` bytes, with the header saying so (docs/FORMAT.md §2).
@@ -236,6 +275,9 @@ Runner add_encode_command(CLI::App& app) {
   app.add_option("-o,--output", args->output, "The .nmc stream to write")->required();
   app.add_option("--transform", args->transform, "Wavelet: butterfly | loop")->capture_default_str();
   app.add_option("--max-bytes", args->max_bytes, "Cut the stream to at most this many bytes (0: no cut)");
+  app.add_flag("--keep-tail", args->keep_tail,
+               "Keep the whole stream (by default its tail is dropped where a shorter prefix measures closer to the "
+               "input)");
   CLI::Option* target = app.add_option(
       "--target-psnr", args->target_psnr,
       "Cut the stream to the shortest prefix whose decoded mesh reaches P dB against the input (measured)");
@@ -246,7 +288,7 @@ Runner add_encode_command(CLI::App& app) {
                  "normal (piercing) | parametric (every new vertex at its parametric midpoint)")
       ->capture_default_str();
   add_remesh_options(app, args->remesh_options, "Remesh: ");
-  app.add_option("--metric-samples", args->metric_samples, "Samples per direction for --target-psnr")
+  app.add_option("--metric-samples", args->metric_samples, "Samples per direction for --target-psnr and the tail measurement")
       ->check(CLI::Range(std::size_t{1000}, std::size_t{1} << 26))
       ->capture_default_str();
   app.add_flag("--json", args->json, "Print a JSON report on stdout");

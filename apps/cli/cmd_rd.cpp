@@ -226,6 +226,17 @@ Status measure_nmc(RdRun& run, const SemiRegularSurface& surface, CodecTransform
   const auto start = Clock::now();
   Result<EncodedStream> stream = encode(surface, options);
   if (!stream.ok()) return stream.status();
+  // As nmc encode does by default: drop the tail where a shorter prefix
+  // measures closer to the input.
+  const std::uint64_t full_size = stream->bytes.size();
+  const std::uint64_t minimum = stream->parts.header_bytes + stream->parts.base_connectivity_bytes + 1;
+  Result<std::uint64_t> cut = best_tail_cut(stream->bytes, minimum, *run.input, run.metric.samples);
+  if (!cut.ok()) return cut.status();
+  if (*cut < full_size) {
+    options.max_bytes = *cut;
+    stream = encode(surface, options);
+    if (!stream.ok()) return stream.status();
+  }
   const double encode_seconds = seconds_since(start);
   const std::uint64_t size = stream->bytes.size();
   run.progress.stage("rd: " + codec + ": encoded " + std::to_string(size) + " bytes (" + general(run.bpv(size), 3) +
@@ -235,6 +246,7 @@ Status measure_nmc(RdRun& run, const SemiRegularSurface& surface, CodecTransform
                          {"bpv", run.bpv(size)},
                          {"header_bytes", stream->parts.header_bytes},
                          {"base_connectivity_bytes", stream->parts.base_connectivity_bytes},
+                         {"untrimmed_bytes", full_size},
                          {"encode_seconds", encode_seconds}});
   for (std::uint64_t bytes : prefix_ladder(run.vertices, size)) {
     DecodeOptions decode_options;

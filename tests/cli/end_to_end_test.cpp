@@ -97,6 +97,29 @@ TEST(EndToEnd, SharedMaxPlanckLoop) {
   check_rate_distortion(path, "--base-vertices 58", {"loop", {47.0, 52.0, 55.5}});
 }
 
+// By default encode drops the stream's tail where a shorter prefix measures
+// closer to the input (venus: 86.8 KB -> 76.4 KB, 82.94 -> 83.06 dB): the
+// result is never longer than with --keep-tail and not farther from the
+// input (0.05 dB: this test measures with 50K samples, the encoder with
+// its default 200K).
+TEST(EndToEnd, TheTailIsDroppedOnlyWhereItHurts) {
+  std::string dir = test::make_temp_dir();
+  const std::string input = molecule(dir);
+  nlohmann::json whole = run_json("encode -q --json --keep-tail " + input + " -o " + dir + "/whole.nmc");
+  nlohmann::json trimmed = run_json("encode -q --json " + input + " -o " + dir + "/trimmed.nmc");
+  ASSERT_FALSE(whole.is_discarded());
+  ASSERT_FALSE(trimmed.is_discarded());
+  EXPECT_LE(trimmed["bytes"].get<std::uint64_t>(), whole["bytes"].get<std::uint64_t>());
+  double psnr[2] = {0, 0};
+  int i = 0;
+  for (const char* name : {"whole", "trimmed"}) {
+    const std::string out = dir + "/" + name + ".ply";
+    ASSERT_EQ(run_command(nmc_cmd("decode -q " + dir + "/" + name + ".nmc -o " + out)).exit_code, 0);
+    psnr[i++] = psnr_of(input, out);
+  }
+  EXPECT_GE(psnr[1], psnr[0] - 0.05) << whole["bytes"] << " -> " << trimmed["bytes"] << " bytes";
+}
+
 // --max-bytes never exceeds its budget, and the cut stream decodes to the
 // same mesh as the prefix of the whole stream with the same payload bytes.
 TEST(EndToEnd, MaxBytesIsABudget) {
