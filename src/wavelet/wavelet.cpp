@@ -22,31 +22,6 @@ std::vector<std::size_t> level_vertex_offsets(const SemiRegularMesh& mesh) {
 
 namespace {
 
-void inverse_level_with(const SemiRegularMesh& mesh, int level, WaveletTransform transform,
-                        std::span<const std::size_t> offsets, std::vector<Vec3d>& level_positions,
-                        std::span<const Vec3d> details) {
-  const std::size_t v_begin = offsets[static_cast<std::size_t>(level)];
-  const std::size_t v_end = offsets[static_cast<std::size_t>(level) + 1];
-  const std::size_t base = mesh.num_base_vertices();
-  std::vector<Vec3d> coarse(level_positions.begin(), level_positions.begin() + static_cast<std::ptrdiff_t>(v_begin));
-  level_positions.resize(v_end);
-  Stencil scratch;
-  if (transform == WaveletTransform::Loop) {
-    const std::vector<EvenHandle> handles = even_handles(mesh, level, v_begin);
-    for (std::size_t v = 0; v < v_begin; ++v) {
-      if (handles[v].face == kNoIndex) continue;  // not refined: identity row
-      loop_even_stencil(mesh, level, handles[v].face, handles[v].corner, scratch);
-      level_positions[v] = apply_stencil(scratch, coarse);
-    }
-  }
-  for (std::size_t v = v_begin; v < v_end; ++v) {
-    const EdgeRef e = mesh.parent_edge(static_cast<std::uint32_t>(v));
-    const Vec3d p = predict(mesh, level, e, transform, coarse, scratch);
-    const Frame frame = local_frame(mesh, level, e, coarse);
-    level_positions[v] = p + frame.to_global(details[v - base]);
-  }
-}
-
 // One level of the in-place inverse: the odd vertices of the level hold
 // their details on entry. Their predictions and frames read only ids below
 // v_begin; Butterfly leaves those unchanged, so it reads `data` directly,
@@ -85,16 +60,25 @@ void inverse_transform_in_place(const SemiRegularMesh& mesh, std::vector<Vec3d>&
 
 void inverse_level(const SemiRegularMesh& mesh, int level, WaveletTransform transform,
                    std::vector<Vec3d>& level_positions, std::span<const Vec3d> details) {
-  inverse_level_with(mesh, level, transform, level_vertex_offsets(mesh), level_positions, details);
+  const std::vector<std::size_t> offsets = level_vertex_offsets(mesh);
+  const std::size_t v_begin = offsets[static_cast<std::size_t>(level)];
+  const std::size_t v_end = offsets[static_cast<std::size_t>(level) + 1];
+  const std::size_t base = mesh.num_base_vertices();
+  level_positions.resize(v_end);
+  for (std::size_t v = v_begin; v < v_end; ++v) level_positions[v] = details[v - base];
+  Stencil scratch;
+  inverse_level_in_place(mesh, level, transform, offsets, level_positions, scratch);
 }
 
 std::vector<Vec3d> inverse_transform(const SemiRegularMesh& mesh, const WaveletCoefficients& coefficients,
                                      WaveletTransform transform) {
-  const std::vector<std::size_t> offsets = level_vertex_offsets(mesh);
-  std::vector<Vec3d> positions = coefficients.scale;
-  for (int level = 0; level < mesh.depth(); ++level)
-    inverse_level_with(mesh, level, transform, offsets, positions, coefficients.details);
-  return positions;
+  // The in-place layout: scale points at ids [0, V_0), details at the odd ids.
+  const std::size_t base = mesh.num_base_vertices();
+  std::vector<Vec3d> data = coefficients.scale;
+  data.resize(mesh.num_vertices());
+  for (std::size_t v = base; v < data.size(); ++v) data[v] = coefficients.details[v - base];
+  inverse_transform_in_place(mesh, data, transform);
+  return data;
 }
 
 }  // namespace nmc
