@@ -65,6 +65,12 @@ Result<PrefixQuality> measure_prefix(const std::vector<std::uint8_t>& stream, st
   return PrefixQuality{bytes, error->psnr_db(), error->rms_rel(), error->max_rel()};
 }
 
+// The shortest prefix that decodes: the header, the base connectivity and
+// one payload byte.
+std::uint64_t shortest_decodable_prefix(const EncodedStream& stream) {
+  return stream.parts.header_bytes + stream.parts.base_connectivity_bytes + 1;
+}
+
 // The shortest prefix reaching `target` dB: bisection over byte counts
 // between the smallest decodable prefix (header and base) and the whole
 // stream. The curve is monotone up to sampling noise (tested), so bisection
@@ -103,8 +109,9 @@ Result<PrefixQuality> shortest_prefix_for_psnr(const std::vector<std::uint8_t>& 
 // toward the remesh itself, which lies a little farther from the input
 // than a slightly coarser decoding. Candidates: the whole stream and
 // kTailSteps prefixes, each kTailStep of it shorter than the last.
-Result<std::uint64_t> best_tail_cut(const std::vector<std::uint8_t>& stream, std::uint64_t minimum,
-                                    const TriangleMesh& input, std::size_t samples) {
+Result<std::uint64_t> best_tail_cut(const EncodedStream& encoded, const TriangleMesh& input, std::size_t samples) {
+  const std::vector<std::uint8_t>& stream = encoded.bytes;
+  const std::uint64_t minimum = shortest_decodable_prefix(encoded);
   constexpr int kTailSteps = 5;
   constexpr double kTailStep = 0.03;
   // A prefix must beat the whole stream by this much to replace it (well
@@ -195,8 +202,7 @@ int run_encode(const EncodeArgs& args, bool target_given) {
   std::uint64_t cut = args.max_bytes;
   if (target_given) {
     stage_start = std::chrono::steady_clock::now();
-    const std::uint64_t minimum = stream->parts.header_bytes + stream->parts.base_connectivity_bytes + 1;
-    Result<PrefixQuality> q = shortest_prefix_for_psnr(stream->bytes, minimum, *input_mesh, args.target_psnr,
+    Result<PrefixQuality> q = shortest_prefix_for_psnr(stream->bytes, shortest_decodable_prefix(*stream), *input_mesh, args.target_psnr,
                                                        args.metric_samples, progress);
     if (!q.ok()) return report_error(q.status().with_prefix(args.input));
     reached = *q;
@@ -206,8 +212,7 @@ int run_encode(const EncodeArgs& args, bool target_given) {
   if (cut == 0 && input_mesh && !args.keep_tail) {
     stage_start = std::chrono::steady_clock::now();
     progress.stage("encode: measuring the stream's tail against the input");
-    const std::uint64_t minimum = stream->parts.header_bytes + stream->parts.base_connectivity_bytes + 1;
-    Result<std::uint64_t> tail = best_tail_cut(stream->bytes, minimum, *input_mesh, args.metric_samples);
+    Result<std::uint64_t> tail = best_tail_cut(*stream, *input_mesh, args.metric_samples);
     if (!tail.ok()) return report_error(tail.status().with_prefix(args.input));
     if (*tail < stream->bytes.size()) cut = *tail;
     seconds["tail"] = seconds_since(stage_start);

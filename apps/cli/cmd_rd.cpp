@@ -229,8 +229,7 @@ Status measure_nmc(RdRun& run, const SemiRegularSurface& surface, CodecTransform
   // As nmc encode does by default: drop the tail where a shorter prefix
   // measures closer to the input.
   const std::uint64_t full_size = stream->bytes.size();
-  const std::uint64_t minimum = stream->parts.header_bytes + stream->parts.base_connectivity_bytes + 1;
-  Result<std::uint64_t> cut = best_tail_cut(stream->bytes, minimum, *run.input, run.metric.samples);
+  Result<std::uint64_t> cut = best_tail_cut(*stream, *run.input, run.metric.samples);
   if (!cut.ok()) return cut.status();
   if (*cut < full_size) {
     options.max_bytes = *cut;

@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <functional>
 #include <string>
-#include <vector>
 
+#include "nmc/codec.h"
 #include "nmc/mesh.h"
 #include "nmc/remesh.h"
 #include "nmc/status.h"
@@ -32,10 +32,8 @@ void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string
 // The length to cut an encoded stream to so that it ends where it is
 // closest to the input: the whole stream unless one of a few prefixes of
 // its last 15 % measures (our metric, `samples` per direction) better by
-// more than 0.02 dB. `minimum`: the shortest decodable prefix (header and
-// base). Used by encode (unless --keep-tail) and rd, so that every curve
-// ends at its best point.
-Result<std::uint64_t> best_tail_cut(const std::vector<std::uint8_t>& stream, std::uint64_t minimum,
-                                    const TriangleMesh& input, std::size_t samples);
+// more than 0.02 dB. Used by encode (unless --keep-tail) and rd, so that
+// every curve ends at its best point.
+Result<std::uint64_t> best_tail_cut(const EncodedStream& stream, const TriangleMesh& input, std::size_t samples);
 
 }  // namespace nmc::cli
