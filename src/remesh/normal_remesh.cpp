@@ -346,6 +346,30 @@ class Remesher {
     for (Vec3d& p : scaled.positions) p = nearest_scale_ * p;
     Result<std::unique_ptr<detail::NearestTriangleQuery>> query = detail::NearestTriangleQuery::build(scaled, 1);
     if (query.ok()) nearest_ = std::move(query).value();
+    // Boundary edges of the input: an undirected edge used by one triangle.
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> edges;
+    edges.reserve(3 * input.triangles.size());
+    for (std::uint32_t t = 0; t < input.triangles.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        std::uint64_t a = input.triangles[t][k], b = input.triangles[t][next3(k)];
+        edges.push_back({std::min(a, b) << 32 | std::max(a, b), 3 * t + static_cast<std::uint32_t>(k)});
+      }
+    std::sort(edges.begin(), edges.end());
+    boundary_mask_.assign(input.triangles.size(), 0);
+    boundary_length_.assign(input.positions.size(), 0.0);
+    for (std::size_t i = 0; i < edges.size();) {
+      std::size_t j = i;
+      while (j < edges.size() && edges[j].first == edges[i].first) ++j;
+      if (j - i == 1) {
+        const std::uint32_t t = edges[i].second / 3, k = edges[i].second % 3;
+        boundary_mask_[t] |= static_cast<std::uint8_t>(1u << k);
+        const std::uint32_t a = input.triangles[t][k], b = input.triangles[t][next3(static_cast<int>(k))];
+        const double half = 0.5 * norm(input.positions[b] - input.positions[a]);
+        boundary_length_[a] += half;
+        boundary_length_[b] += half;
+      }
+      i = j;
+    }
   }
 
   // Distance from p to the input surface (+infinity without a query).
@@ -381,6 +405,8 @@ class Remesher {
     return charts_.in_chart(base_face, domain_.params[input_vertex], two_steps);
   }
   void place(std::uint32_t v);
+  bool place_on_boundary(std::uint32_t v, std::uint32_t base_face, Vec2 pa, Vec2 pb, Vec2 pc, const Vec3d& s,
+                         const Frame& frame);
   bool children_folded(int level, std::uint32_t f) const;
   // The surface point of parameter q: on the input triangle whose chart
   // image contains q, or (holes of the charts around base vertices) the
@@ -401,6 +427,8 @@ class Remesher {
   std::vector<char>* non_normal_ = nullptr;
   std::vector<BaseParam> vparam_;
   std::vector<std::vector<std::uint32_t>> base_triangles_;  // base face -> input triangles with a vertex in it
+  std::vector<std::uint8_t> boundary_mask_;  // input triangle -> bit k: its edge k lies on the input boundary
+  std::vector<double> boundary_length_;      // input vertex -> half its boundary edges' length (0: interior)
   // Input vertices assigned to each leaf face, per level.
   std::vector<std::vector<std::vector<std::uint32_t>>> points_;
   Stencil scratch_;
@@ -409,6 +437,7 @@ class Remesher {
  public:
   // Diagnostics (NMC_REMESH_DEBUG=1 prints them).
   std::size_t no_chart_ = 0, no_hit_ = 0, hit_outside_ = 0, hit_unmapped_ = 0, bad_children_ = 0, kept_prediction_ = 0;
+  std::size_t on_boundary_ = 0;
 };
 
 // The surface point whose parameter is q (chart of base_face): the input
@@ -463,6 +492,7 @@ void Remesher::place(std::uint32_t v) {
     const Vec3d s = butterfly_predict(mesh_, level, e, pos, scratch_);
     const Frame frame = local_frame(mesh_, level, e, pos);
     line_normal = frame.n;
+    if (!o.valid() && place_on_boundary(v, base_face, *pa, *pb, *pc, s, frame)) return;
     const double reach = 2.0 * norm(pos[b] - pos[a]);
     rays_.hits(s, frame.n, reach, 4, hits_);
     if (hits_.empty()) ++no_hit_;
@@ -528,6 +558,66 @@ void Remesher::place(std::uint32_t v) {
     pos[v] = 0.5 * (pos[a] + pos[b]);
     vparam_[v] = vparam_[a];
   }
+}
+
+// A boundary edge's odd vertex goes on the input's boundary curve: the
+// point where the plane through the Butterfly prediction s, normal to the
+// edge direction t1, cuts an input boundary edge (Guskov et al., "Normal
+// Meshes" (2000), boundary curves: pierce the curve with the normal plane).
+// Its detail then has no t1 part; the n and t2 parts remain, so it counts as
+// non-normal. Piercing the surface along n instead left the remesh's
+// boundary inside the input's (bunny: remesh boundary vertices a median
+// 4e-4 of the diagonal off the input boundary, the input's boundary
+// vertices 59 % of the input-to-remesh squared error). Among the cuts whose
+// parameter falls strictly inside the edge's span (and keeps the face
+// positively oriented in the chart), the nearest to s wins; false if none.
+bool Remesher::place_on_boundary(std::uint32_t v, std::uint32_t base_face, Vec2 pa, Vec2 pb, Vec2 pc, const Vec3d& s,
+                                 const Frame& frame) {
+  const double margin = 1e-3 * std::abs(orient(pa, pb, pc));
+  const Vec2 ab = pb - pa;
+  const double ab2 = ab.x * ab.x + ab.y * ab.y;
+  if (!(ab2 > 0)) return false;
+  double best = kInfinity;
+  Vec3d best_point{};
+  Vec2 best_q{};
+  auto scan = [&](std::uint32_t g) {
+    for (std::uint32_t tri : base_triangles_[g]) {
+      const std::uint8_t mask = boundary_mask_[tri];
+      if (!mask) continue;
+      const Triangle& t = in_.triangles[tri];
+      for (int k = 0; k < 3; ++k) {
+        if (!((mask >> k) & 1u)) continue;
+        const Vec3d& pu = in_.positions[t[k]];
+        const Vec3d& pw = in_.positions[t[next3(k)]];
+        const double du = dot(pu - s, frame.t1), dw = dot(pw - s, frame.t1);
+        if (du * dw > 0 || du == dw) continue;
+        const double lambda = du / (du - dw);
+        const Vec3d h = pu + lambda * (pw - pu);
+        const double d = norm(h - s);
+        if (!(d < best)) continue;
+        std::optional<Vec2> qu = input_in_chart(base_face, t[k], false), qw = input_in_chart(base_face, t[next3(k)], false);
+        if (!qu || !qw) continue;
+        const Vec2 q = *qu + lambda * (*qw - *qu);
+        const double along = ((q.x - pa.x) * ab.x + (q.y - pa.y) * ab.y) / ab2;
+        if (!(along > 0.05 && along < 0.95)) continue;
+        if (!(orient(pa, q, pc) > margin && orient(q, pb, pc) > margin)) continue;
+        best = d;
+        best_point = h;
+        best_q = q;
+      }
+    }
+  };
+  scan(base_face);
+  for (int k = 0; k < 3; ++k) {
+    const std::uint32_t g = mesh_.neighbor(0, base_face, k);
+    if (g != kNoIndex) scan(g);
+  }
+  if (!(best < kInfinity)) return false;
+  (*positions_)[v] = best_point;
+  vparam_[v] = charts_.from_chart(base_face, best_q);
+  (*non_normal_)[v] = 1;
+  ++on_boundary_;
+  return true;
 }
 
 // True when a child of split face f is not positively oriented in the
@@ -598,11 +688,17 @@ Remesher::Leaf Remesher::leaf(int level, std::uint32_t f) const {
   // closer, so they do not count.
   const double size2 = std::max({squared_norm(pos[t[1]] - pos[t[0]]), squared_norm(pos[t[2]] - pos[t[1]]),
                                  squared_norm(pos[t[0]] - pos[t[2]])});
+  double boundary = 0;
   for (std::uint32_t p : points_[level][f]) {
     double d2 = detail::point_triangle_squared_distance(in_.positions[p], pos[t[0]], pos[t[1]], pos[t[2]]);
     if (d2 > kStretchFactor * kStretchFactor * size2) continue;
     worst = std::max(worst, d2);
     sum += d2;
+    // The strip between the input's boundary curve and the leaf's boundary
+    // chord is input surface that no remesh face covers, unseen by the face
+    // samples below (remesh-to-input): about length × d wide d, it adds
+    // length × d³ / 3 to the integrated squared input-to-remesh distance.
+    boundary += boundary_length_[p] * d2 * std::sqrt(d2) / 3.0;
   }
   if (!nearest_) {
     out.key = sum;
@@ -623,7 +719,7 @@ Remesher::Leaf Remesher::leaf(int level, std::uint32_t f) const {
       worst = std::max(worst, d * d);
     }
     const double area = 0.5 * norm(cross(pos[t[1]] - pos[t[0]], pos[t[2]] - pos[t[0]]));
-    out.key = area * s2 / static_cast<double>(std::size(kLeafSamples));
+    out.key = area * s2 / static_cast<double>(std::size(kLeafSamples)) + boundary;
   }
   out.max_distance = std::sqrt(worst);
   return out;
@@ -765,9 +861,9 @@ Result<RemeshResult> remesh_with_base(const TriangleMesh& input, const CleanMesh
     remesher.run(positions, non_normal, result.stats);
     if (std::getenv("NMC_REMESH_DEBUG"))
       std::fprintf(stderr, "remesh debug: no chart %zu, no hit %zu, hit unmapped %zu, hit outside %zu, bad children %zu, "
-                   "kept prediction %zu\n",
+                   "kept prediction %zu, on boundary %zu\n",
                    remesher.no_chart_, remesher.no_hit_, remesher.hit_unmapped_, remesher.hit_outside_,
-                   remesher.bad_children_, remesher.kept_prediction_);
+                   remesher.bad_children_, remesher.kept_prediction_, remesher.on_boundary_);
   }
   const std::vector<std::uint32_t> old_to_new = mesh.canonicalize();
   auto surface = std::make_shared<SemiRegularSurface>();
