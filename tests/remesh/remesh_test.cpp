@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <set>
 
 #include "mesh/nrm_format.h"
 #include "metric/point_triangle.h"
@@ -151,6 +153,52 @@ TEST(NormalRemesh, NoisySphereStaysWithinTheErrorTarget) {
   metric.samples = 1;  // vertices only: the input vertices' distances
   OneSidedError e = measure_one_sided(input, remesh, metric).value();
   EXPECT_LE(e.max, 1.5 * options.max_error * referenced_bounding_box(input).diagonal());
+}
+
+// Undirected boundary edges (used by one triangle) of a mesh.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary_edges(const TriangleMesh& mesh) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> count;
+  for (const Triangle& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++count[std::minmax(t[k], t[(k + 1) % 3])];
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (const auto& [e, n] : count)
+    if (n == 1) out.push_back(e);
+  return out;
+}
+
+// A sphere cap cut along a wavy, zigzagging curve (the faces whose centroid
+// lies below z = 0.4 + 0.25 sin 3φ): the boundary is neither planar nor
+// smooth, so a boundary vertex pierced along the surface normal would leave
+// it. Every boundary vertex of the remesh lies on the input's boundary
+// polyline (1e-9 of the diagonal: the cut of an input edge by a plane, in
+// double), and the cap keeps its one boundary loop.
+TEST(NormalRemesh, BoundaryVerticesLieOnTheInputBoundary) {
+  const TriangleMesh sphere = make_icosphere(4);
+  TriangleMesh cap;
+  cap.positions = sphere.positions;
+  for (const Triangle& t : sphere.triangles) {
+    const Vec3d c = (sphere.positions[t[0]] + sphere.positions[t[1]] + sphere.positions[t[2]]) / 3.0;
+    if (c.z < 0.4 + 0.25 * std::sin(3 * std::atan2(c.y, c.x))) cap.triangles.push_back(t);
+  }
+  RemeshOptions options;
+  options.levels = 5;
+  Result<RemeshResult> r = normal_remesh(cap, options);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  const TriangleMesh remesh = r->surface->mesh.extract(r->surface->positions);
+  EXPECT_EQ(compute_mesh_info(remesh).boundary_loops, 1u);
+  const double diag = referenced_bounding_box(cap).diagonal();
+  const auto input_boundary = boundary_edges(cap);
+  std::set<std::uint32_t> vertices;
+  for (const auto& [a, b] : boundary_edges(remesh)) vertices.insert({a, b});
+  ASSERT_GT(vertices.size(), 100u);
+  double worst = 0;
+  for (std::uint32_t v : vertices) {
+    double best = INFINITY;
+    for (const auto& [a, b] : input_boundary)
+      best = std::min(best, detail::point_segment_squared_distance(remesh.positions[v], cap.positions[a], cap.positions[b]));
+    worst = std::max(worst, std::sqrt(best));
+  }
+  EXPECT_LE(worst, 1e-9 * diag) << vertices.size() << " boundary vertices";
 }
 
 TEST(NormalRemesh, RejectsNonManifoldEdgesAndSplitsBowTies) {
