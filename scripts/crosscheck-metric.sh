@@ -153,26 +153,28 @@ elif cmd == "nmc":        # nmc JSON -> psnr max_rel
     r = json.load(open(sys.argv[2]))
     psnr = r["psnr_db"] if r["psnr_db"] is not None else float("inf")
     print("%.6f %.6e" % (psnr, r["max_rel"]))
-elif cmd == "meshlab":    # meshlab LOG_AB LOG_BA DIAG -> psnr max_rel
-    d = float(sys.argv[4]); rms = mx = 0.0
-    for log in sys.argv[2:4]:
+elif cmd == "meshlab":    # meshlab FACES_AB FACES_BA ALL_AB ALL_BA DIAG -> psnr max_rel
+    # RMS from the face-point runs, max from the runs with the vertices too.
+    d = float(sys.argv[6]); rms = mx = 0.0
+    for k, log in enumerate(sys.argv[2:6]):
         text = open(log, errors="replace").read()
         m = re.findall(r"min : ([-+0-9.eE]+)\s+max :? ?([-+0-9.eE]+)\s+mean : ([-+0-9.eE]+)\s+RMS : ([-+0-9.eE]+)", text)
         if not m:
             sys.exit("crosscheck-metric: no Hausdorff figures in " + log)
         _, mxi, _, rmsi = (float(x) for x in m[0])  # the first line is absolute
-        rms, mx = max(rms, rmsi), max(mx, mxi)
+        if k < 2: rms = max(rms, rmsi)
+        else: mx = max(mx, mxi)
     print("%.6f %.6e" % (20 * math.log10(d / rms) if rms > 0 else float("inf"), mx / d))
 PY
 
 # The Hausdorff filter: layer 0 sampled, layer 1 the target. MaxDist is an
 # absolute distance (RichAbsPerc): the diagonal, 1000, so nothing is cut off.
-# MeshLab takes every vertex and then SampleNum face samples, nmc every
-# vertex and face samples up to SAMPLES in all: SampleNum = SAMPLES − V makes
-# the two sample sets alike. (The vertex share matters: the vertices of a
-# quantized mesh are its farthest points from the original, so at 100K
-# samples on bunny a different share moves the RMS by 0.25 dB.)
-hausdorff_script() {  # face samples
+# nmc takes every vertex and SAMPLES face points, and averages over the face
+# points only (mean and RMS are surface integrals; the vertices serve the
+# maximum). MeshLab averages over all its samples, so it runs twice: face
+# points only (SampleVert false) for the RMS, vertices and face points for
+# the maximum, each with SampleNum = SAMPLES face points.
+hausdorff_script() {  # face samples, sample the vertices (true/false)
   cat <<XML
 <!DOCTYPE FilterScript>
 <FilterScript>
@@ -180,7 +182,7 @@ hausdorff_script() {  # face samples
   <Param type="RichMesh" value="0" name="SampledMesh"/>
   <Param type="RichMesh" value="1" name="TargetMesh"/>
   <Param type="RichBool" value="false" name="SaveSample"/>
-  <Param type="RichBool" value="true" name="SampleVert"/>
+  <Param type="RichBool" value="$2" name="SampleVert"/>
   <Param type="RichBool" value="false" name="SampleEdge"/>
   <Param type="RichBool" value="false" name="SampleFauxEdge"/>
   <Param type="RichBool" value="true" name="SampleFace"/>
@@ -189,13 +191,6 @@ hausdorff_script() {  # face samples
  </filter>
 </FilterScript>
 XML
-}
-face_samples() {  # vertex count -> SampleNum, the same total as nmc
-  if (( SAMPLES < 2 * $1 )); then
-    echo "crosscheck-metric: SAMPLES=$SAMPLES < 2 x $1 vertices: MeshLab would subsample the vertices" >&2
-    exit 1
-  fi
-  echo $(( SAMPLES - $1 ))
 }
 
 printf "%-10s %10s %12s %8s %12s %14s %8s\n" mesh nmc_psnr meshlab_psnr dB nmc_max_rel meshlab_max_rel "d%"
@@ -213,11 +208,13 @@ for mesh in "${meshes[@]}"; do
   "$NMC" metric "$a" "$q" --json -q --samples "$SAMPLES" > "$tmp/$name.json"
   read -r nmc_psnr nmc_max < <(python3 "$tmp/helper.py" nmc "$tmp/$name.json")
 
-  hausdorff_script "$(face_samples "$va")" > "$tmp/ab.mlx"
-  hausdorff_script "$(face_samples "$vq")" > "$tmp/ba.mlx"
-  xvfb-run -a meshlabserver -i "$a" "$q" -s "$tmp/ab.mlx" > "$tmp/${name}_ab.log" 2>&1 || true
-  xvfb-run -a meshlabserver -i "$q" "$a" -s "$tmp/ba.mlx" > "$tmp/${name}_ba.log" 2>&1 || true
-  read -r ml_psnr ml_max < <(python3 "$tmp/helper.py" meshlab "$tmp/${name}_ab.log" "$tmp/${name}_ba.log" "$diag")
+  for vert in false true; do
+    hausdorff_script "$SAMPLES" "$vert" > "$tmp/h.mlx"
+    xvfb-run -a meshlabserver -i "$a" "$q" -s "$tmp/h.mlx" > "$tmp/${name}_ab_$vert.log" 2>&1 || true
+    xvfb-run -a meshlabserver -i "$q" "$a" -s "$tmp/h.mlx" > "$tmp/${name}_ba_$vert.log" 2>&1 || true
+  done
+  read -r ml_psnr ml_max < <(python3 "$tmp/helper.py" meshlab "$tmp/${name}_ab_false.log" "$tmp/${name}_ba_false.log" \
+    "$tmp/${name}_ab_true.log" "$tmp/${name}_ba_true.log" "$diag")
 
   python3 - "$name" "$nmc_psnr" "$ml_psnr" "$nmc_max" "$ml_max" <<'PY'
 import sys

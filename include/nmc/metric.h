@@ -3,8 +3,8 @@
 // This work is based on: Cignoni, Rocchini, Scopigno, "Metro: measuring error
 // on simplified surfaces" (1998).
 //
-// measure_error(A, B) samples A (every referenced vertex, then area-uniform
-// random points on its faces up to `samples` in all), finds for each sample
+// measure_error(A, B) samples A (every referenced vertex, then `samples`
+// area-uniform random points on its faces), finds for each sample
 // the exact distance to the nearest point of B's surface (BVH query, exact
 // point–triangle distance in double precision), and does the same from B to
 // A. The symmetric figures are the larger of the two one-sided ones. Relative
@@ -14,9 +14,14 @@
 // (0 = all cores) in a way that does not change the result.
 //
 // Details of the sample set and of the distances:
-// - When `samples` is below the number of referenced vertices, every
-//   referenced vertex is still sampled (and no face point):
-//   OneSidedError::samples = max(samples, referenced vertices).
+// - The mean and the RMS are over the face points only: they estimate the
+//   surface integrals (METRO's mean distance is the integral of the
+//   distance over the surface divided by its area), which the vertices, a
+//   set of zero area, would bias by their share of the samples (a remesh
+//   whose vertices lie on the input measured 82.9 / 83.9 / 84.3 dB with
+//   0.3 / 1 / 3 M samples that way, 84.41 / 84.45 / 84.45 dB this way).
+//   The maximum is over every sample, vertices included:
+//   OneSidedError::samples = referenced vertices + samples.
 // - Face points are area-uniform; zero-area faces are never sampled (as
 //   targets they count, as the segments they are).
 // - A face point on a triangle that the other mesh also has (the same three
@@ -34,7 +39,7 @@
 namespace nmc {
 
 struct MetricOptions {
-  std::size_t samples = 1'000'000;  // per direction, vertices included; >= 1
+  std::size_t samples = 1'000'000;  // area-uniform face points per direction (besides the vertices); >= 1
   std::uint64_t seed = 1;
   unsigned threads = 0;  // 0: std::thread::hardware_concurrency()
   Status validate() const;

@@ -313,9 +313,15 @@ Result<OneSidedError> one_sided_distance(const TriangleMesh& from, const Triangl
           if (sample.face != SurfaceSample::kVertexSample && shared[sample.face]) continue;  // exactly 0
           const double d2 = query->squared_distance(sample.p, hint);
           const double d = std::sqrt(d2);
+          s.max = std::max(s.max, d);
+          // The mean and the RMS estimate surface integrals: only the
+          // area-uniform points are unbiased samples of them. The vertices
+          // (a set of zero area, where a remesh through them has distance
+          // 0 and an input's creases are farthest from a remesh) bias the
+          // estimate by their share of the samples; they serve the maximum.
+          if (sample.face == SurfaceSample::kVertexSample) continue;
           s.sum += d;
           s.sum_sq += d2;
-          s.max = std::max(s.max, d);
         }
         stats[chunk] = s;
       }
@@ -343,7 +349,7 @@ Result<OneSidedError> one_sided_distance(const TriangleMesh& from, const Triangl
   }
   OneSidedError e;
   e.samples = total;
-  const double n = static_cast<double>(total);
+  const double n = static_cast<double>(total - sampler.vertex_count());  // face points, >= 1
   e.mean = all.sum / n * unscale;
   e.rms = std::sqrt(all.sum_sq / n) * unscale;
   e.max = all.max * unscale;

@@ -67,7 +67,7 @@ SurfaceSampler::SurfaceSampler(const TriangleMesh& mesh) : mesh_(mesh) {
 }
 
 std::size_t SurfaceSampler::sample_count(std::size_t requested) const {
-  return std::max(requested, vertices_.size());
+  return vertices_.size() + requested;
 }
 
 SurfaceSample SurfaceSampler::face_point(double u_face, double r1, double r2) const {

@@ -53,8 +53,8 @@ class SurfaceSampler {
   std::size_t vertex_count() const { return vertices_.size(); }
   // Sum of the face areas (times 2: the factor does not matter for sampling).
   double total_double_area() const { return cumulative_.empty() ? 0.0 : cumulative_.back(); }
-  // The size of the sample set for a request of `requested`: all referenced
-  // vertices are always used, so max(requested, vertex_count()).
+  // The size of the sample set for a request of `requested` face points:
+  // every referenced vertex besides them, so vertex_count() + requested.
   std::size_t sample_count(std::size_t requested) const;
 
   // Appends to `out` the samples of chunk `chunk` (indices [chunk·kSampleChunk,

@@ -152,11 +152,14 @@ TEST(EndToEnd, MaxBytesIsABudget) {
 }
 
 // --target-psnr cuts the stream where the decoded mesh reaches the target:
-// within 0.5 dB of it, measured independently.
+// within 0.5 dB of it, measured independently. The targets lie where the
+// curve rises smoothly (about 1 dB per 90 bytes at 44 dB): at 42 dB it
+// jumps by 0.8 dB in one byte (41.8 dB at 806 bytes, 42.6 at 807, where a
+// base bitplane completes), and no cut can land nearer than the jump.
 TEST(EndToEnd, TargetPsnrIsReachedWithinHalfADecibel) {
   std::string dir = test::make_temp_dir();
   const std::string input = molecule(dir);
-  for (double target : {42.0, 48.0}) {
+  for (double target : {44.0, 48.0}) {
     const std::string out = dir + "/t.nmc";
     nlohmann::json j = run_json("encode -q --json --metric-samples 50000 --target-psnr " + std::to_string(target) +
                                 " " + input + " -o " + out);

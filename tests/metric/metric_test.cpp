@@ -61,7 +61,7 @@ TEST(Metric, PlaneOffsetAlongItsNormalGivesTheOffset) {
     // numbers of size ≤ size: 1e-12·size is a loose bound on that.
     const double tol = 1e-12 * size;
     for (const OneSidedError* e : {&r->a_to_b, &r->b_to_a}) {
-      EXPECT_EQ(e->samples, 50'000u);
+      EXPECT_EQ(e->samples, 50'000u + 121u);  // face points + the 11 x 11 grid vertices
       EXPECT_NEAR(e->mean, std::fabs(t), tol);
       EXPECT_NEAR(e->rms, std::fabs(t), tol);
       EXPECT_NEAR(e->max, std::fabs(t), tol);
@@ -148,13 +148,8 @@ VAndHull v_and_hull() {
 
 TEST(Metric, MaximumAwayFromEveryVertexIsFound) {
   const VAndHull s = v_and_hull();
-  // With vertices only (samples = 1 → the 4 corners), the top looks like it
-  // lies on the V: that is the failure of vertex-only Hausdorff.
-  Result<OneSidedError> corners = measure_one_sided(s.top, s.v, with_samples(1));
-  ASSERT_TRUE(corners.ok());
-  EXPECT_EQ(corners->samples, 4u);
-  EXPECT_EQ(corners->max, 0.0);
-
+  // The 4 corners lie on the V (distance 0): vertex-only Hausdorff would
+  // report 0; the face points find the maximum in the middle.
   Result<OneSidedError> e = measure_one_sided(s.top, s.v, with_samples(100'000));
   ASSERT_TRUE(e.ok()) << e.status().message();
   // Sampling tolerance: d has slope 1/√2 in x, and 100K samples over an
@@ -172,18 +167,18 @@ TEST(Metric, MaximumAwayFromEveryVertexIsFound) {
 
 TEST(Metric, EstimatesConvergeToTheAnalyticValues) {
   // Top → V: d = (1 − |x|)/√2 with x uniform, so E[d] = 1/(2√2) and
-  // E[d²] = 1/6. The 4 corner samples (d = 0) are included, a bias below
-  // 4/N. Var d = 1/6 − 1/8 = 1/24 gives σ_mean = 0.204/√N; Var d² = 1/20 −
-  // 1/36 = 1/45 gives σ_rms ≈ 0.149/(2·0.408)/√N = 0.183/√N. Allow 5σ + bias.
+  // E[d²] = 1/6. The 4 corner samples (d = 0) count for the maximum only, so
+  // the estimates are unbiased. Var d = 1/6 − 1/8 = 1/24 gives σ_mean =
+  // 0.204/√N; Var d² = 1/20 − 1/36 = 1/45 gives σ_rms ≈ 0.149/(2·0.408)/√N =
+  // 0.183/√N. Allow 5σ.
   const VAndHull s = v_and_hull();
   for (std::size_t n : {1'000u, 10'000u, 100'000u}) {
     SCOPED_TRACE(n);
     Result<OneSidedError> e = measure_one_sided(s.top, s.v, with_samples(n));
     ASSERT_TRUE(e.ok());
     const double root_n = std::sqrt(static_cast<double>(n));
-    const double bias = 4.0 / static_cast<double>(n);
-    EXPECT_NEAR(e->mean, 1 / (2 * std::sqrt(2.0)), 5 * 0.204 / root_n + bias);
-    EXPECT_NEAR(e->rms, 1 / std::sqrt(6.0), 5 * 0.183 / root_n + bias);
+    EXPECT_NEAR(e->mean, 1 / (2 * std::sqrt(2.0)), 5 * 0.204 / root_n);
+    EXPECT_NEAR(e->rms, 1 / std::sqrt(6.0), 5 * 0.183 / root_n);
   }
 }
 
@@ -259,14 +254,29 @@ TEST(Metric, UnreferencedVerticesAreIgnored) {
   Result<ErrorReport> with_extra = measure_error(padded(a), padded(b), with_samples(10'000));
   ASSERT_TRUE(with_extra.ok()) << with_extra.status().message();
   expect_identical(*plain, *with_extra);
-  EXPECT_EQ(with_extra->a_to_b.samples, 10'000u);
+  EXPECT_EQ(with_extra->a_to_b.samples, plain->a_to_b.samples);
 }
 
-TEST(Metric, AllReferencedVerticesAreSampledEvenBelowTheRequest) {
+TEST(Metric, EveryReferencedVertexIsSampledBesideTheFacePoints) {
   const TriangleMesh a = make_icosphere(3);  // 642 vertices
   Result<OneSidedError> e = measure_one_sided(a, a, with_samples(10));
   ASSERT_TRUE(e.ok());
-  EXPECT_EQ(e->samples, 642u);
+  EXPECT_EQ(e->samples, 642u + 10u);
+}
+
+// The mean and the RMS do not depend on how the vertices weigh against the
+// face points: a remesh-like surface whose vertices lie on the reference
+// (an icosphere's vertices on the unit sphere, against a finer icosphere)
+// measures the same RMS from 2K to 200K face points, within the sampling
+// error; with the vertices in the average it would rise with the count.
+TEST(Metric, RmsDoesNotDependOnTheVertexShareOfTheSamples) {
+  const TriangleMesh fine = make_icosphere(6), coarse = make_icosphere(3);  // 40,962 and 642 vertices
+  Result<OneSidedError> few = measure_one_sided(coarse, fine, with_samples(2'000));
+  Result<OneSidedError> many = measure_one_sided(coarse, fine, with_samples(200'000));
+  ASSERT_TRUE(few.ok() && many.ok());
+  // The chord sagitta of a level-3 icosphere is ~0.6 % of its radius; 2K
+  // samples of d² estimate its mean within a few percent.
+  EXPECT_NEAR(few->rms / many->rms, 1.0, 0.05);
 }
 
 TEST(Metric, InvalidOptionsAreRejected) {
@@ -328,7 +338,7 @@ TEST(Metric, SharedMeshBunnyAgainstItselfAndItsTranslate) {
   Result<ErrorReport> self = measure_error(*bunny, *bunny, with_samples(100'000));
   ASSERT_TRUE(self.ok()) << self.status().message();
   EXPECT_EQ(self->max, 0.0);
-  EXPECT_EQ(self->a_to_b.samples, 100'000u);
+  EXPECT_EQ(self->a_to_b.samples, 100'000u + 34'834u);
   // The diagonal is that of the 34,834 referenced vertices (MANIFEST: 0.250247).
   EXPECT_NEAR(self->diag, 0.250247, 1e-6);
   // A translate by t is at most |t| away (each point has its image at |t|).

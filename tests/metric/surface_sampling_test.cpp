@@ -26,8 +26,8 @@ TEST(SurfaceSampling, VerticesFirstThenFaceSamples) {
   const TriangleMesh m = two_triangles_and_a_degenerate();
   const SurfaceSampler sampler(m);
   EXPECT_EQ(sampler.vertex_count(), 9u);  // all but the unreferenced index 3
-  EXPECT_EQ(sampler.sample_count(1), 9u);
-  EXPECT_EQ(sampler.sample_count(1000), 1000u);
+  EXPECT_EQ(sampler.sample_count(1), 10u);
+  EXPECT_EQ(sampler.sample_count(1000), 1009u);
   std::vector<SurfaceSample> s;
   sampler.generate_chunk(7, 0, 20, s);
   ASSERT_EQ(s.size(), 20u);
