@@ -78,7 +78,7 @@ Runner add_metric_command(CLI::App& app) {
   auto args = std::make_shared<MetricArgs>();
   app.add_option("a", args->a, "Reference mesh A (its diagonal normalizes the figures)")->required();
   app.add_option("b", args->b, "Mesh B")->required();
-  app.add_option("--samples", args->options.samples, "Samples per direction (vertices included)")
+  app.add_option("--samples", args->options.samples, "Area-uniform face points per direction, besides every vertex (mean and RMS over the face points, max over all)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 32))
       ->capture_default_str();
   app.add_option("--seed", args->options.seed, "Seed of the face sampling")->capture_default_str();
