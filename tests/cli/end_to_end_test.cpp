@@ -76,7 +76,8 @@ std::string shared_mesh(const char* name) {
   return !path.empty() && fs::exists(path) ? path : std::string();
 }
 
-// Measured: Butterfly 41.3 / 47.1 / 51.7 dB, Loop 39.0 / 45.1 / 50.5 dB.
+// Measured (2026-12-16, face-point metric, 50K samples): Butterfly 40.0 / 47.0 / 54.1 dB,
+// Loop 36.1 / 42.5 / 49.0 dB.
 TEST(EndToEnd, MoleculeButterfly) {
   check_rate_distortion(molecule(test::make_temp_dir()), "", {"butterfly", {37.5, 43.5, 48.0}});
 }
@@ -84,8 +85,8 @@ TEST(EndToEnd, MoleculeLoop) {
   check_rate_distortion(molecule(test::make_temp_dir()), "", {"loop", {35.5, 41.5, 46.5}});
 }
 
-// Measured (base 58, the automatic choice): Butterfly 53.4 / 59.3 / 62.1 dB,
-// Loop 49.7 / 54.8 / 58.3 dB.
+// Measured (base 58, the automatic choice; 2026-12-16, face-point metric): Butterfly
+// 54.1 / 60.0 / 65.5 dB, Loop 48.2 / 55.3 / 61.2 dB.
 TEST(EndToEnd, SharedMaxPlanckButterfly) {
   const std::string path = shared_mesh("max-planck-5k.off");
   if (path.empty()) GTEST_SKIP() << "../shared/data/meshes/max-planck-5k.off absent: shared-mesh test skipped";
