@@ -131,7 +131,7 @@ def main():
     rd_dir, results = sys.argv[1], sys.argv[2]
     lines = [BEGIN, "", "## Rate–distortion (make bench)", "",
              "Produced by `make bench` (scripts/bench.sh: `nmc rd MESH -o docs/rd/MESH --peers draco,parametric`); "
-             "rates are 8·bytes / referenced input vertices; PSNR by our metric (300K samples per direction). "
+             "rates are 8·bytes / referenced input vertices; PSNR by our metric (300K face points per direction besides the vertices; mean and RMS over the face points, §1). "
              "Draco: `draco_encoder -qp Q -cl 10`, positions only.", ""]
     for name in ("dinosaur", "skull", "venus", "horse", "bunny", "feline"):
         path = os.path.join(rd_dir, name, "rd.csv")
