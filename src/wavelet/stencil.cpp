@@ -212,8 +212,14 @@ Frame local_frame(const SemiRegularMesh& mesh, int level, EdgeRef e, std::span<c
     double l = norm(p);
     return l > 0 ? p / l : Vec3d{0, 0, 1};
   };
+  // The edge's sign made canonical (first non-zero coordinate positive): the
+  // fallback normal must not depend on which way the hierarchy stores the
+  // edge, since frame_sign (coding/edge_tree.h) maps a reversed edge's frame
+  // (n, t1, t2) to (n, -t1, -t2). (The normals of the two faces cancel
+  // exactly, e.g. a fold whose two apexes coincide.)
+  const bool flip = edge.x != 0 ? edge.x < 0 : (edge.y != 0 ? edge.y < 0 : edge.z < 0);
   Frame frame;
-  frame.n = len > 0 ? n / len : perpendicular(edge);
+  frame.n = len > 0 ? n / len : perpendicular(flip ? -1.0 * edge : edge);
   Vec3d t1 = edge - dot(edge, frame.n) * frame.n;
   double l1 = norm(t1);
   frame.t1 = l1 > 0 ? t1 / l1 : perpendicular(frame.n);

@@ -233,6 +233,35 @@ TEST(Wavelet, NormalOffsetsGiveZeroTangentialDetails) {
   }
 }
 
+// An edge's frame seen from its other face is (n, -t1, -t2): the coder's
+// tree direction relies on it (frame_sign). Checked on a generic edge and on
+// a fold whose two apexes coincide, where the face normals cancel exactly
+// and the normal falls back to a direction perpendicular to the edge.
+TEST(Wavelet, ReversedEdgeFrameIsNegatedTangents) {
+  SemiRegularMesh mesh = SemiRegularMesh::from_base(make_icosahedron()).value();
+  std::vector<Vec3d> p = make_icosahedron().positions;
+  const EdgeRef e{0, 0};
+  const EdgeRef o = mesh.opposite(0, e);
+  ASSERT_TRUE(o.valid());
+  const Triangle& t = mesh.corners(0, e.face);
+  const std::uint32_t a = t[0], b = t[1], c = t[2], d = mesh.corners(0, o.face)[(o.k + 2) % 3];
+  for (bool fold : {false, true}) {
+    SCOPED_TRACE(fold ? "fold" : "generic");
+    if (fold) {  // small integers: every product and sum below is exact
+      p[a] = {0, 0, 0};
+      p[b] = {1, 0, 0};
+      p[c] = p[d] = {0, 1, 0};
+    }
+    const Frame f = local_frame(mesh, 0, e, p), g = local_frame(mesh, 0, o, p);
+    if (fold) EXPECT_EQ(norm(cross(p[b] - p[a], p[c] - p[a]) + cross(p[a] - p[b], p[d] - p[b])), 0.0);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(g.n[k], f.n[k]);
+      EXPECT_EQ(g.t1[k], -f.t1[k]);
+      EXPECT_EQ(g.t2[k], -f.t2[k]);
+    }
+  }
+}
+
 TEST(Wavelet, TransformsAreLinear) {
   const TriangleMesh base = make_torus(8, 4);
   SemiRegularMesh mesh = refine(base, 3, 0.5, 2);
