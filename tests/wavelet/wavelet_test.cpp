@@ -253,7 +253,9 @@ TEST(Wavelet, ReversedEdgeFrameIsNegatedTangents) {
       p[c] = p[d] = {0, 1, 0};
     }
     const Frame f = local_frame(mesh, 0, e, p), g = local_frame(mesh, 0, o, p);
-    if (fold) EXPECT_EQ(norm(cross(p[b] - p[a], p[c] - p[a]) + cross(p[a] - p[b], p[d] - p[b])), 0.0);
+    if (fold) {
+      EXPECT_EQ(norm(cross(p[b] - p[a], p[c] - p[a]) + cross(p[a] - p[b], p[d] - p[b])), 0.0);
+    }
     for (int k = 0; k < 3; ++k) {
       EXPECT_EQ(g.n[k], f.n[k]);
       EXPECT_EQ(g.t1[k], -f.t1[k]);
