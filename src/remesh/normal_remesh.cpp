@@ -24,6 +24,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "mesh/boundary_edges.h"
 #include "mesh/nrm_format.h"
 #include "mesh/semi_regular_mesh.h"
 #include "metric/distance.h"
@@ -346,30 +347,16 @@ class Remesher {
     for (Vec3d& p : scaled.positions) p = nearest_scale_ * p;
     Result<std::unique_ptr<detail::NearestTriangleQuery>> query = detail::NearestTriangleQuery::build(scaled, 1);
     if (query.ok()) nearest_ = std::move(query).value();
-    // Boundary edges of the input: an undirected edge used by one triangle.
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> edges;
-    edges.reserve(3 * input.triangles.size());
+    boundary_mask_ = boundary_edge_mask(input.triangles);
+    boundary_length_.assign(input.positions.size(), 0.0);
     for (std::uint32_t t = 0; t < input.triangles.size(); ++t)
       for (int k = 0; k < 3; ++k) {
-        std::uint64_t a = input.triangles[t][k], b = input.triangles[t][next3(k)];
-        edges.push_back({std::min(a, b) << 32 | std::max(a, b), 3 * t + static_cast<std::uint32_t>(k)});
-      }
-    std::sort(edges.begin(), edges.end());
-    boundary_mask_.assign(input.triangles.size(), 0);
-    boundary_length_.assign(input.positions.size(), 0.0);
-    for (std::size_t i = 0; i < edges.size();) {
-      std::size_t j = i;
-      while (j < edges.size() && edges[j].first == edges[i].first) ++j;
-      if (j - i == 1) {
-        const std::uint32_t t = edges[i].second / 3, k = edges[i].second % 3;
-        boundary_mask_[t] |= static_cast<std::uint8_t>(1u << k);
-        const std::uint32_t a = input.triangles[t][k], b = input.triangles[t][next3(static_cast<int>(k))];
+        if (!((boundary_mask_[t] >> k) & 1u)) continue;
+        const std::uint32_t a = input.triangles[t][k], b = input.triangles[t][next3(k)];
         const double half = 0.5 * norm(input.positions[b] - input.positions[a]);
         boundary_length_[a] += half;
         boundary_length_[b] += half;
       }
-      i = j;
-    }
   }
 
   // Distance from p to the input surface (+infinity without a query).
@@ -507,22 +494,17 @@ void Remesher::place(std::uint32_t v) {
       if (!nearest_hit || std::abs(tt) < std::abs(*nearest_hit)) nearest_hit = tt;
       for (double& x : w) x = std::clamp(x, 0.0, 1.0);
       double sw = w[0] + w[1] + w[2];
-      // Hits are located through one unfolding where that reaches all three
-      // corners, else through two (the two-step chart overlaps itself
-      // around low-valence base vertices, so it is the second choice; the
+      // Hits are located through one unfolding where that reaches a corner,
+      // else through two (in_chart tries them in that order; the two-step
+      // chart overlaps itself around low-valence base vertices, and the
       // diamond test below still guards the result). One unfolding alone
       // left these hits unmapped; with the second (same bases): non-normal
       // vertices fertility 20.9 -> 18.0 %, fandisk 15.2 -> 12.5 %, horse
       // 4.0 -> 3.0 %, rocker-arm 6.6 -> 4.4 %, streams 2-6 % smaller, PSNR at
       // 4 bpv -0.2 to +0.7 dB (+0.3 on horse and feline), remesh PSNR within
       // 0.05 dB except fandisk (75.8 -> 75.0).
-      std::optional<Vec2> q0 = input_in_chart(base_face, t[0], false), q1 = input_in_chart(base_face, t[1], false),
-                          q2 = input_in_chart(base_face, t[2], false);
-      if (!q0 || !q1 || !q2) {
-        q0 = input_in_chart(base_face, t[0], true);
-        q1 = input_in_chart(base_face, t[1], true);
-        q2 = input_in_chart(base_face, t[2], true);
-      }
+      std::optional<Vec2> q0 = input_in_chart(base_face, t[0]), q1 = input_in_chart(base_face, t[1]),
+                          q2 = input_in_chart(base_face, t[2]);
       if (!q0 || !q1 || !q2) {
         ++hit_unmapped_;
         continue;

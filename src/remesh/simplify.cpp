@@ -10,6 +10,8 @@
 #include <string>
 #include <unordered_map>
 
+#include "mesh/boundary_edges.h"
+
 namespace nmc {
 namespace {
 
@@ -340,13 +342,10 @@ Status Simplifier::run(BaseDomain& out) {
   face_points_.assign(nf, {});
   params_.assign(nv, {});
   version_.assign(nv, 0);
-  std::unordered_map<std::uint64_t, int> edge_use;
   for (std::uint32_t f = 0; f < nf; ++f) {
     const Triangle& t = faces_[f];
     for (int c = 0; c < 3; ++c) {
       vfaces_[t[c]].push_back(f);
-      std::uint32_t a = std::min(t[c], t[next3(c)]), b = std::max(t[c], t[next3(c)]);
-      ++edge_use[std::uint64_t{a} << 32 | b];
     }
     Vec3d n = cross(in_.positions[t[1]] - in_.positions[t[0]], in_.positions[t[2]] - in_.positions[t[0]]);
     double area2 = norm(n);
@@ -357,11 +356,11 @@ Status Simplifier::run(BaseDomain& out) {
   }
   // Boundary edges: a plane through the edge, perpendicular to its face,
   // heavily weighted, keeps the boundary in place.
+  const std::vector<std::uint8_t> boundary_edges = boundary_edge_mask(faces_);
   for (std::uint32_t f = 0; f < nf; ++f) {
     const Triangle& t = faces_[f];
     for (int c = 0; c < 3; ++c) {
-      std::uint32_t a = std::min(t[c], t[next3(c)]), b = std::max(t[c], t[next3(c)]);
-      if (edge_use[std::uint64_t{a} << 32 | b] != 1) continue;
+      if (!((boundary_edges[f] >> c) & 1u)) continue;
       boundary_[t[c]] = boundary_[t[next3(c)]] = 1;
       Vec3d e = in_.positions[t[next3(c)]] - in_.positions[t[c]];
       Vec3d n = cross(in_.positions[t[1]] - in_.positions[t[0]], in_.positions[t[2]] - in_.positions[t[0]]);
