@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 
@@ -65,11 +66,11 @@ Result<ParsedHeader> read_header(std::span<const std::uint8_t> bytes) {
   if (h.quantization_bits < kMinQuantizationBits || h.quantization_bits > kMaxQuantizationBits)
     return corrupt_at(8, "quantization bits " + std::to_string(h.quantization_bits) +
                              range(kMinQuantizationBits, kMaxQuantizationBits));
-  if (h.flags & ~(kFlagLevelWeighting | kFlagEncoderCut))
-    return corrupt_at(9, "unknown flags 0x" + [](unsigned f) {
-      const char* hex = "0123456789abcdef";
-      return std::string{hex[(f >> 4) & 15], hex[f & 15]};
-    }(h.flags));
+  if (h.flags & ~(kFlagLevelWeighting | kFlagEncoderCut)) {
+    char flags[8];
+    std::snprintf(flags, sizeof flags, "0x%02x", static_cast<unsigned>(h.flags));
+    return corrupt_at(9, std::string("unknown flags ") + flags);
+  }
   if (h.top_plane < -1 || h.top_plane > kMaxTopPlane)
     return corrupt_at(10, "top plane " + std::to_string(h.top_plane) + " out of range [-1, " +
                               std::to_string(kMaxTopPlane) + "]");
