@@ -103,6 +103,24 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
       zin.base_q[3 * std::size_t{d} + static_cast<std::size_t>(c)] = static_cast<std::uint32_t>(
           std::clamp(std::round((coefficients.scale[own_of[d]][c] - bbox_min[c]) / step), 0.0, max_q));
 
+  // Closed loop: details against the decoder's reconstruction of the
+  // quantized coarser levels (wavelet.h), so that the whole stream decodes
+  // to within a quantization step of the hierarchy.
+  {
+    std::vector<Vec3d> scale_decoded(v0);
+    for (std::uint32_t d = 0; d < v0; ++d)
+      for (int c = 0; c < 3; ++c)
+        scale_decoded[own_of[d]][c] = bbox_min[c] + static_cast<double>(zin.base_q[3 * std::size_t{d} + static_cast<std::size_t>(c)]) * step;
+    const double pi_max_q = static_cast<double>((1u << kMaxTopPlane) - 1);
+    coefficients = closed_loop_details(
+        mesh, coefficients, transform, scale_decoded, [&](std::uint32_t, int level, Vec3d d) {
+          const double w = level_weight(level, options.level_weighting);
+          Vec3d q;
+          for (int c = 0; c < 3; ++c) q[c] = std::clamp(std::round(d[c] * w / step), -pi_max_q, pi_max_q) * step / w;
+          return q;
+        });
+  }
+
   // Edge trees: decoder roots, followed through the encoder's hierarchy.
   NMC_ASSIGN_OR_RETURN(ZerotreeLayout layout, layout_for(h, connectivity.decoded));
   Result<SemiRegularMesh> decoded_base = SemiRegularMesh::from_base(connectivity.decoded);

@@ -23,6 +23,8 @@
 // guarantees.
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -42,6 +44,23 @@ struct WaveletCoefficients {
 // converge (not observed on valid hierarchies).
 Result<WaveletCoefficients> forward_transform(const SemiRegularMesh& mesh, std::span<const Vec3d> positions,
                                               WaveletTransform transform);
+
+// Closed-loop analysis (encoder side). `open` is the forward transform of the
+// positions; `scale_decoded` the level-0 points as a decoder will hold them
+// (quantized). Level by level from the coarsest, each odd vertex's detail is
+// recomputed against the prediction and frame of the *decoded* coarser level
+// (the inverse transform of the quantized coefficients so far), and
+// `quantize(vertex, level, detail)` gives the value the decoder will see. The
+// returned details are the unquantized closed-loop ones. Why: the frame of a
+// very short parent edge turns by a large angle under a small position
+// error, so open-loop details, applied in the decoder's slightly different
+// frames, can land far from their vertex (measured: 4.6 % of the diagonal on
+// the molecule at 20 bits); closed-loop details make the whole stream decode
+// to within one quantization step of every coded vertex whatever the frames.
+using DetailQuantizer = std::function<Vec3d(std::uint32_t vertex, int level, Vec3d detail)>;
+WaveletCoefficients closed_loop_details(const SemiRegularMesh& mesh, const WaveletCoefficients& open,
+                                        WaveletTransform transform, std::span<const Vec3d> scale_decoded,
+                                        const DetailQuantizer& quantize);
 
 // Inverse transform: the positions of every vertex.
 std::vector<Vec3d> inverse_transform(const SemiRegularMesh& mesh, const WaveletCoefficients& coefficients,

@@ -74,4 +74,38 @@ Result<WaveletCoefficients> forward_transform(const SemiRegularMesh& mesh, std::
   return out;
 }
 
+
+WaveletCoefficients closed_loop_details(const SemiRegularMesh& mesh, const WaveletCoefficients& open,
+                                        WaveletTransform transform, std::span<const Vec3d> scale_decoded,
+                                        const DetailQuantizer& quantize) {
+  const std::vector<std::size_t> offsets = level_vertex_offsets(mesh);
+  const std::size_t base = mesh.num_base_vertices();
+  WaveletCoefficients out;
+  out.scale = open.scale;
+  out.details.resize(open.details.size());
+  Stencil scratch;
+  // exact: the open-loop inverse (the encoder's own hierarchy, level j);
+  // decoded: what a decoder of the quantized coefficients holds at level j.
+  std::vector<Vec3d> exact(open.scale.begin(), open.scale.end());
+  std::vector<Vec3d> decoded(scale_decoded.begin(), scale_decoded.end());
+  std::vector<Vec3d> quantized(open.details.size());  // as the decoder will read them
+  for (int level = 0; level < mesh.depth(); ++level) {
+    const std::size_t v_begin = offsets[static_cast<std::size_t>(level)];
+    const std::size_t v_end = offsets[static_cast<std::size_t>(level) + 1];
+    // The target of each odd vertex: its level-(j+1) point in the open-loop
+    // hierarchy (Butterfly: its position; Loop: its control point there).
+    inverse_level(mesh, level, transform, exact, open.details);
+    for (std::size_t v = v_begin; v < v_end; ++v) {
+      const EdgeRef e = mesh.parent_edge(static_cast<std::uint32_t>(v));
+      const Vec3d p = predict(mesh, level, e, transform, decoded, scratch);
+      const Vec3d d = local_frame(mesh, level, e, decoded).to_local(exact[v] - p);
+      out.details[v - base] = d;
+      quantized[v - base] = quantize(static_cast<std::uint32_t>(v), level, d);
+    }
+    // The decoder's step, with exactly its inputs.
+    inverse_level(mesh, level, transform, decoded, quantized);
+  }
+  return out;
+}
+
 }  // namespace nmc

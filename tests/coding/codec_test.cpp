@@ -78,18 +78,20 @@ TEST(Codec, RoundTripAtFullRateWithinTheQuantizationStep) {
     EXPECT_FALSE(dec->truncated);
     EXPECT_EQ(dec->bytes_used, enc->bytes.size());
     const TriangleMesh original = s.mesh.extract(s.positions);
-    // Per coordinate the base is within step/2 and a detail of edge level j
-    // within 2^j·step/2 (level weighting): the RMS error stays below the
-    // finest level's step 2^(J-1)·step. The max is looser: frames come from
-    // the decoded coarser level, and on these randomly displaced (partly
-    // folded) meshes a frame can turn a lot for a small coarse error; bound
-    // it by 2^8 steps (measured: 126 steps on the molecule at 16 bits). The
-    // decoder numbers vertices its own way: compare surfaces.
+    // The encoder computes each level's details against the decoded coarser
+    // level (closed loop), so every vertex is within its own quantization
+    // error: per frame component step/2 for the base and 2^j·step/2 for a
+    // detail of edge level j (level weighting), at most sqrt(3)·2^(J-2)·step
+    // as a vector for J = 3 levels. The surfaces then differ by at most that
+    // much. (Open loop, the decoder's frames turned the details of these
+    // randomly displaced, partly folded meshes: the molecule's max was 120
+    // steps.) The RMS stays below the finest level's step. The decoder
+    // numbers vertices its own way: compare surfaces.
     const StreamInfo info = inspect(enc->bytes).value();
     const double step = std::max({info.bbox_size.x, info.bbox_size.y, info.bbox_size.z}) / 65536.0;
     const ErrorReport error = measure_error(original, dec->mesh, quick_metric()).value();
     EXPECT_LE(error.rms, 4.0 * step) << family.name;
-    EXPECT_LE(error.max, 256.0 * step) << family.name;
+    EXPECT_LE(error.max, std::sqrt(3.0) * 2.0 * step) << family.name;
     EXPECT_GT(error.max, 0.0) << family.name;  // quantization happened
   }
 }

@@ -279,5 +279,50 @@ TEST(Wavelet, TransformsAreLinear) {
     EXPECT_LE(norm(cz.scale[v] - (2.0 * cx.scale[v] - 0.5 * cy.scale[v])), 1e-12);
 }
 
+// Closed-loop analysis: with an identity quantizer it gives the open-loop
+// details (the decoded levels are the exact ones); with a rounding quantizer
+// the inverse of the rounded details puts every Butterfly vertex within its
+// own rounding error of its position (no error carried from coarser levels),
+// where the open-loop details rounded the same way carry the coarse errors
+// down. Hand-made worst case: a parent edge 1e-6 of the diagonal long (base
+// vertex 1 moved next to vertex 0), whose frame the rounding of its
+// endpoints turns by a large angle.
+TEST(Wavelet, ClosedLoopDetailsBoundTheErrorPerVertex) {
+  const TriangleMesh base = make_torus(8, 4);
+  SemiRegularMesh mesh = refine(base, 3, 1.0, 2);
+  std::vector<Vec3d> x = displaced_positions(mesh, base, 0.1, 3);
+  const double diag = diagonal(x);
+  x[1] = x[0] + Vec3d{1e-6 * diag, 0, 0};  // base vertices 0 and 1 share an edge of the torus grid
+  for (WaveletTransform t : kTransforms) {
+    const WaveletCoefficients open = forward_transform(mesh, x, t).value();
+    const WaveletCoefficients same =
+        closed_loop_details(mesh, open, t, open.scale, [](std::uint32_t, int, Vec3d d) { return d; });
+    for (std::size_t i = 0; i < open.details.size(); ++i)
+      EXPECT_LE(norm(same.details[i] - open.details[i]), 1e-12 * diag) << name(t) << " detail " << i;
+  }
+  const double step = 1e-3 * diag;
+  const auto round_to_step = [step](Vec3d d) {
+    return Vec3d{std::round(d.x / step) * step, std::round(d.y / step) * step, std::round(d.z / step) * step};
+  };
+  const WaveletCoefficients open = forward_transform(mesh, x, WaveletTransform::Butterfly).value();
+  WaveletCoefficients rounded_scale = open;
+  for (Vec3d& p : rounded_scale.scale) p = round_to_step(p);
+  const WaveletCoefficients closed = closed_loop_details(mesh, open, WaveletTransform::Butterfly, rounded_scale.scale,
+                                                         [&](std::uint32_t, int, Vec3d d) { return round_to_step(d); });
+  WaveletCoefficients closed_q = closed, open_q = rounded_scale;
+  closed_q.scale = rounded_scale.scale;
+  for (Vec3d& d : closed_q.details) d = round_to_step(d);
+  for (Vec3d& d : open_q.details) d = round_to_step(d);
+  const std::vector<Vec3d> yc = inverse_transform(mesh, closed_q, WaveletTransform::Butterfly);
+  const std::vector<Vec3d> yo = inverse_transform(mesh, open_q, WaveletTransform::Butterfly);
+  double worst_closed = 0, worst_open = 0;
+  for (std::size_t v = 0; v < x.size(); ++v) {
+    worst_closed = std::max(worst_closed, norm(yc[v] - x[v]));
+    worst_open = std::max(worst_open, norm(yo[v] - x[v]));
+  }
+  EXPECT_LE(worst_closed, 0.5 * std::sqrt(3.0) * step * (1 + 1e-9));  // one rounding, orthonormal frame
+  EXPECT_GT(worst_open, 10.0 * worst_closed);                        // what the closed loop removes
+}
+
 }  // namespace
 }  // namespace nmc
