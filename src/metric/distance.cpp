@@ -212,6 +212,13 @@ double NearestTriangleQuery::squared_distance(Vec3d p, std::uint32_t& hint) cons
   return state.best_d2;
 }
 
+Vec3d NearestTriangleQuery::closest_point(Vec3d p, std::uint32_t& hint) const {
+  squared_distance(p, hint);
+  if (hint >= impl_->packed.size()) return p;  // an empty mesh
+  const PackedTriangle& t = impl_->packed[hint];
+  return closest_point_on_triangle(p, t.a, t.b, t.c).closest;
+}
+
 namespace {
 
 // A triangle as its three corners in lexicographic order: equal keys mean

@@ -46,6 +46,8 @@ class NearestTriangleQuery {
   // does not depend on the hint. Thread-safe for concurrent calls with
   // distinct hints.
   double squared_distance(Vec3d p, std::uint32_t& hint) const;
+  // The nearest surface point itself (same search, same hint contract).
+  Vec3d closest_point(Vec3d p, std::uint32_t& hint) const;
 
  private:
   struct Impl;

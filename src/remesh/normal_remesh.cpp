@@ -366,6 +366,13 @@ class Remesher {
     return std::sqrt(nearest_->squared_distance(nearest_scale_ * p, hint)) / nearest_scale_;
   }
 
+  // The input surface point nearest to p (p itself without a query).
+  Vec3d closest_surface_point(Vec3d p) const {
+    if (!nearest_) return p;
+    std::uint32_t hint = kNoIndex;
+    return nearest_->closest_point(nearest_scale_ * p, hint) / nearest_scale_;
+  }
+
   void run(std::vector<Vec3d>& positions, std::vector<char>& non_normal, RemeshStats& stats);
 
  private:
@@ -397,8 +404,8 @@ class Remesher {
   bool children_folded(int level, std::uint32_t f) const;
   // The surface point of parameter q: on the input triangle whose chart
   // image contains q, or (holes of the charts around base vertices) the
-  // nearest point of the triangle that comes closest.
-  Vec3d surface_at(std::uint32_t base_face, Vec2 q, BaseParam& param) const;
+  // nearest point of the triangle that comes closest; *in_hole says which.
+  Vec3d surface_at(std::uint32_t base_face, Vec2 q, BaseParam& param, bool* in_hole = nullptr) const;
   void distribute(int level, std::uint32_t f);
   Leaf leaf(int level, std::uint32_t f) const;
 
@@ -429,7 +436,7 @@ class Remesher {
 
 // The surface point whose parameter is q (chart of base_face): the input
 // triangle whose chart image contains q, interpolated.
-Vec3d Remesher::surface_at(std::uint32_t base_face, Vec2 q, BaseParam& param) const {
+Vec3d Remesher::surface_at(std::uint32_t base_face, Vec2 q, BaseParam& param, bool* in_hole) const {
   double best = -kInfinity;
   Vec3d point = (*positions_)[0];
   auto scan = [&](std::uint32_t g) {
@@ -456,6 +463,7 @@ Vec3d Remesher::surface_at(std::uint32_t base_face, Vec2 q, BaseParam& param) co
     if (g != kNoIndex && best < 0) scan(g);
   }
   param = charts_.from_chart(base_face, q);
+  if (in_hole != nullptr) *in_hole = best < 0;
   return point;
 }
 
@@ -525,7 +533,8 @@ void Remesher::place(std::uint32_t v) {
   // Fallback: the surface point at the parametric midpoint of the edge.
   (*non_normal_)[v] = 1;
   if (pa && pb) {
-    pos[v] = surface_at(base_face, 0.5 * (*pa + *pb), vparam_[v]);
+    bool in_hole = false;
+    pos[v] = surface_at(base_face, 0.5 * (*pa + *pb), vparam_[v], &in_hole);
     // Where the parameterization is badly compressed, that point can lie
     // far from the prediction (measured on the dinosaur: level-5 details of
     // 9% of the diagonal, several vertices crowding one spot). Such a detail
@@ -539,7 +548,18 @@ void Remesher::place(std::uint32_t v) {
     // and its children, pierced from a sound prediction, bring it back.
     const double length = norm(pos[b] - pos[a]);
     const Vec3d s = butterfly_predict(mesh_, level, e, pos, scratch_);
-    if (norm(pos[v] - s) > kMaxDetailRatio * length) {
+    if (in_hole) {
+      // The midpoint fell in a hole of the chart (around a base vertex): the
+      // clamped point surface_at gives sits on the nearest triangle's border,
+      // the same point for every midpoint in that hole (the molecule: 36
+      // groups of up to 11 coincident vertices). Their zero-length edges have
+      // frames that any coarse error turns, which the decoder's prefixes
+      // showed as spikes. The surface point nearest the prediction instead:
+      // molecule remesh 76.94 -> 77.82 dB, non-normal 22.6 -> 19.7 %,
+      // stream at 8 / 12 bpv 67.4 / 70.5 -> 71.0 / 73.7 dB; the other
+      // shared meshes within 0.1 dB (fertility -0.10, rocker-arm +0.06).
+      pos[v] = closest_surface_point(s);
+    } else if (norm(pos[v] - s) > kMaxDetailRatio * length) {
       if (nearest_hit && std::abs(*nearest_hit) <= kMaxHitRatio * length) {
         pos[v] = s + *nearest_hit * line_normal;
         ++kept_prediction_;

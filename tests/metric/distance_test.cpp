@@ -60,6 +60,23 @@ void expect_matches_brute_force(const TriangleMesh& m) {
 
 TEST(NearestTriangleQuery, MatchesBruteForceExactly) { expect_matches_brute_force(target()); }
 
+// closest_point returns a point at the brute-force distance (to rounding)
+// that lies on the surface (distance 0 to it, to rounding).
+TEST(NearestTriangleQuery, ClosestPointIsAtTheNearestDistance) {
+  const TriangleMesh m = target();
+  Result<std::unique_ptr<NearestTriangleQuery>> q = NearestTriangleQuery::build(m, 1);
+  ASSERT_TRUE(q.ok()) << q.status().message();
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (int i = 0; i < 500; ++i) {
+    const Vec3d p{u(rng), u(rng), u(rng)};
+    std::uint32_t hint = std::numeric_limits<std::uint32_t>::max();
+    const Vec3d c = q.value()->closest_point(p, hint);
+    EXPECT_NEAR(norm(c - p), std::sqrt(brute_force(m, p)), 1e-12) << "query " << i;
+    EXPECT_LE(brute_force(m, c), 1e-24) << "query " << i;
+  }
+}
+
 TEST(NearestTriangleQuery, MatchesBruteForceOnAMeshFullOfSlivers) {
   // Marching-tetrahedra output: many needles and caps, where the plane
   // rejection test is disabled or close to its limits.

@@ -2,6 +2,7 @@
 // families with known answers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -119,6 +120,31 @@ TEST(NormalRemesh, PiercedVerticesAreOnTheSurfaceWithNormalDetails) {
     }
     EXPECT_GT(normal, 100u);
   }
+}
+
+// Parametric midpoints that fall in a chart hole around a base vertex were
+// clamped to the nearest input triangle's border: the same point for every
+// midpoint of that hole, so the remesh had coincident vertices (zero-length
+// edges, whose wavelet frames are undefined). The sliver-rich molecule has
+// such holes: no two remesh vertices within 1e-9 of the diagonal (before:
+// 39 close pairs on this one; 36 groups, 146 vertices, on the default
+// molecule).
+TEST(NormalRemesh, NoTwoVerticesCoincide) {
+  TriangleMesh input;
+  for (Shape& s : shapes())
+    if (std::string(s.name) == "molecule") input = s.mesh;
+  Result<RemeshResult> r = normal_remesh(input, {});
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  const std::vector<Vec3d>& p = r->surface->positions;
+  const double diag = referenced_bounding_box(input).diagonal();
+  std::vector<std::uint32_t> order(p.size());
+  for (std::uint32_t v = 0; v < order.size(); ++v) order[v] = v;
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return p[a].x < p[b].x; });
+  std::size_t close = 0;
+  for (std::size_t i = 0; i < order.size(); ++i)
+    for (std::size_t j = i + 1; j < order.size() && p[order[j]].x - p[order[i]].x <= 1e-9 * diag; ++j)
+      if (norm(p[order[j]] - p[order[i]]) <= 1e-9 * diag) ++close;
+  EXPECT_EQ(close, 0u) << "of " << p.size() << " vertices";
 }
 
 // A smooth closed input is almost entirely normal (the torus, measured
