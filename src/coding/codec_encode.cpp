@@ -103,22 +103,32 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
       zin.base_q[3 * std::size_t{d} + static_cast<std::size_t>(c)] = static_cast<std::uint32_t>(
           std::clamp(std::round((coefficients.scale[own_of[d]][c] - bbox_min[c]) / step), 0.0, max_q));
 
+  // The detail quantizer, one definition for the closed loop and the trees:
+  // component value x of edge level j -> round(x · 2^-j / step), clamped.
+  // The decoder reads back ±|q| · step / 2^-j (zerotree_decoder.cpp), which
+  // is dequantize() bit for bit, negated: round() and the clamp are odd
+  // functions, so the tangential sign flip of the trees commutes with them.
+  const double pi_max = static_cast<double>((1u << kMaxTopPlane) - 1);
+  auto quantize = [&](double x, int level) {
+    return std::clamp(std::round(x * level_weight(level, options.level_weighting) / step), -pi_max, pi_max);
+  };
+  auto dequantize = [&](double q, int level) { return q * step / level_weight(level, options.level_weighting); };
   // Closed loop: details against the decoder's reconstruction of the
-  // quantized coarser levels (wavelet.h), so that the whole stream decodes
-  // to within a quantization step of the hierarchy.
+  // quantized coarser levels (wavelet.h), so that with Butterfly every coded
+  // vertex of the whole stream is within its own quantization error.
   {
     std::vector<Vec3d> scale_decoded(v0);
     for (std::uint32_t d = 0; d < v0; ++d)
       for (int c = 0; c < 3; ++c)
-        scale_decoded[own_of[d]][c] = bbox_min[c] + static_cast<double>(zin.base_q[3 * std::size_t{d} + static_cast<std::size_t>(c)]) * step;
-    const double pi_max_q = static_cast<double>((1u << kMaxTopPlane) - 1);
-    coefficients = closed_loop_details(
-        mesh, coefficients, transform, scale_decoded, [&](std::uint32_t, int level, Vec3d d) {
-          const double w = level_weight(level, options.level_weighting);
-          Vec3d q;
-          for (int c = 0; c < 3; ++c) q[c] = std::clamp(std::round(d[c] * w / step), -pi_max_q, pi_max_q) * step / w;
-          return q;
-        });
+        scale_decoded[own_of[d]][c] =
+            bbox_min[c] + static_cast<double>(zin.base_q[3 * std::size_t{d} + static_cast<std::size_t>(c)]) * step;
+    NMC_ASSIGN_OR_RETURN(coefficients, closed_loop_details(mesh, coefficients, transform, scale_decoded,
+                                                           [&](std::uint32_t, int level, Vec3d d) {
+                                                             Vec3d q;
+                                                             for (int c = 0; c < 3; ++c)
+                                                               q[c] = dequantize(quantize(d[c], level), level);
+                                                             return q;
+                                                           }));
   }
 
   // Edge trees: decoder roots, followed through the encoder's hierarchy.
@@ -139,16 +149,13 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
   };
   std::deque<Pending> queue;
   std::vector<std::uint32_t> order;
-  const double pi_max = static_cast<double>((1u << kMaxTopPlane) - 1);
   std::uint32_t max_mag = 0;
   auto new_node = [&](std::uint32_t v, int level, TreeEdge edge) {
     const auto t = static_cast<std::uint32_t>(tree.children.size());
     tree.children.push_back({kNoNode, kNoNode, kNoNode, kNoNode});
-    const double w = level_weight(level, options.level_weighting);
     const double sign = frame_sign(mesh, v, tree_tail(mesh, level, edge));
     for (int c = 0; c < kComponents; ++c) {
-      const double d = coefficients.details[v - v0][c] * (c == 0 ? 1.0 : sign);
-      const double q = std::clamp(std::round(d * w / step), -pi_max, pi_max);
+      const double q = quantize(coefficients.details[v - v0][c] * (c == 0 ? 1.0 : sign), level);
       tree.q[c].push_back(static_cast<std::int32_t>(q));
       max_mag = std::max(max_mag, static_cast<std::uint32_t>(std::abs(q)));
     }

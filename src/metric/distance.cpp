@@ -213,8 +213,7 @@ double NearestTriangleQuery::squared_distance(Vec3d p, std::uint32_t& hint) cons
 }
 
 Vec3d NearestTriangleQuery::closest_point(Vec3d p, std::uint32_t& hint) const {
-  squared_distance(p, hint);
-  if (hint >= impl_->packed.size()) return p;  // an empty mesh
+  if (!std::isfinite(squared_distance(p, hint)) || hint >= impl_->packed.size()) return p;  // an empty mesh
   const PackedTriangle& t = impl_->packed[hint];
   return closest_point_on_triangle(p, t.a, t.b, t.c).closest;
 }

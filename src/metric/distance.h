@@ -46,7 +46,9 @@ class NearestTriangleQuery {
   // does not depend on the hint. Thread-safe for concurrent calls with
   // distinct hints.
   double squared_distance(Vec3d p, std::uint32_t& hint) const;
-  // The nearest surface point itself (same search, same hint contract).
+  // The nearest surface point itself (the same search; p itself for an
+  // empty mesh). Where several triangles are equally near, which one's point
+  // is returned may depend on the hint.
   Vec3d closest_point(Vec3d p, std::uint32_t& hint) const;
 
  private:

@@ -548,17 +548,22 @@ void Remesher::place(std::uint32_t v) {
     // and its children, pierced from a sound prediction, bring it back.
     const double length = norm(pos[b] - pos[a]);
     const Vec3d s = butterfly_predict(mesh_, level, e, pos, scratch_);
-    if (in_hole) {
-      // The midpoint fell in a hole of the chart (around a base vertex): the
-      // clamped point surface_at gives sits on the nearest triangle's border,
-      // the same point for every midpoint in that hole (the molecule: 36
-      // groups of up to 11 coincident vertices). Their zero-length edges have
-      // frames that any coarse error turns, which the decoder's prefixes
-      // showed as spikes. The surface point nearest the prediction instead:
-      // molecule remesh 76.94 -> 77.82 dB, non-normal 22.6 -> 19.7 %,
-      // stream at 8 / 12 bpv 67.4 / 70.5 -> 71.0 / 73.7 dB; the other
-      // shared meshes within 0.1 dB (fertility -0.10, rocker-arm +0.06).
-      pos[v] = closest_surface_point(s);
+    // The midpoint fell in a hole of the chart (around a base vertex): the
+    // clamped point surface_at gives sits on the nearest triangle's border,
+    // the same point for every midpoint in that hole (the molecule: 36
+    // groups of up to 11 coincident vertices), and their zero-length edges
+    // have frames that any coarse error turns (the decoder's prefixes showed
+    // spikes). The surface point nearest the prediction instead, if it is
+    // within the fallback's detail limit (kMaxDetailRatio x the edge; farther
+    // it may lie on another sheet, and the checks below apply):
+    // molecule remesh 76.94 -> 77.82 dB, non-normal 22.6 -> 19.7 %, stream
+    // at 8 / 12 bpv 67.4 / 70.5 -> 71.0 / 73.7 dB; the other shared meshes
+    // within 0.1 dB (fertility -0.10, rocker-arm +0.06). The parameter stays
+    // the midpoint's (in the hole): re-parameterizing fallbacks measured
+    // worse (docs/RESULTS.md §3).
+    const Vec3d nearest = in_hole ? closest_surface_point(s) : Vec3d{};
+    if (in_hole && norm(nearest - s) <= kMaxDetailRatio * length) {
+      pos[v] = nearest;
     } else if (norm(pos[v] - s) > kMaxDetailRatio * length) {
       if (nearest_hit && std::abs(*nearest_hit) <= kMaxHitRatio * length) {
         pos[v] = s + *nearest_hit * line_normal;

@@ -50,17 +50,21 @@ Result<WaveletCoefficients> forward_transform(const SemiRegularMesh& mesh, std::
 // (quantized). Level by level from the coarsest, each odd vertex's detail is
 // recomputed against the prediction and frame of the *decoded* coarser level
 // (the inverse transform of the quantized coefficients so far), and
-// `quantize(vertex, level, detail)` gives the value the decoder will see. The
-// returned details are the unquantized closed-loop ones. Why: the frame of a
-// very short parent edge turns by a large angle under a small position
-// error, so open-loop details, applied in the decoder's slightly different
-// frames, can land far from their vertex (measured: 4.6 % of the diagonal on
-// the molecule at 20 bits); closed-loop details make the whole stream decode
-// to within one quantization step of every coded vertex whatever the frames.
+// `quantize(vertex, level, detail)` gives the value the decoder will see
+// (`level`: the edge level, birth level - 1). The returned details are the
+// unquantized closed-loop ones. Why: the frame of a very short parent edge
+// turns by a large angle under a small position error, so open-loop details,
+// applied in the decoder's slightly different frames, can land far from
+// their vertex (measured: 4.6 % of the diagonal on the molecule at 20 bits).
+// With Butterfly, whose coded vertices see the same stencils and frames in
+// the decoder's hierarchy, every coded vertex of the whole stream is then
+// within its own quantization error. With Loop the decoder's even rule moves
+// the vertices of the faces it splits, which need not be the encoder's, so
+// only the levels' own errors are removed. InvalidArgument on size mismatch.
 using DetailQuantizer = std::function<Vec3d(std::uint32_t vertex, int level, Vec3d detail)>;
-WaveletCoefficients closed_loop_details(const SemiRegularMesh& mesh, const WaveletCoefficients& open,
-                                        WaveletTransform transform, std::span<const Vec3d> scale_decoded,
-                                        const DetailQuantizer& quantize);
+Result<WaveletCoefficients> closed_loop_details(const SemiRegularMesh& mesh, const WaveletCoefficients& open,
+                                                WaveletTransform transform, std::span<const Vec3d> scale_decoded,
+                                                const DetailQuantizer& quantize);
 
 // Inverse transform: the positions of every vertex.
 std::vector<Vec3d> inverse_transform(const SemiRegularMesh& mesh, const WaveletCoefficients& coefficients,

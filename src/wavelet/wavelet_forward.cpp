@@ -74,12 +74,13 @@ Result<WaveletCoefficients> forward_transform(const SemiRegularMesh& mesh, std::
   return out;
 }
 
-
-WaveletCoefficients closed_loop_details(const SemiRegularMesh& mesh, const WaveletCoefficients& open,
-                                        WaveletTransform transform, std::span<const Vec3d> scale_decoded,
-                                        const DetailQuantizer& quantize) {
-  const std::vector<std::size_t> offsets = level_vertex_offsets(mesh);
+Result<WaveletCoefficients> closed_loop_details(const SemiRegularMesh& mesh, const WaveletCoefficients& open,
+                                                WaveletTransform transform, std::span<const Vec3d> scale_decoded,
+                                                const DetailQuantizer& quantize) {
   const std::size_t base = mesh.num_base_vertices();
+  if (open.scale.size() != base || scale_decoded.size() != base || open.details.size() != mesh.num_vertices() - base)
+    return invalid_argument("closed_loop_details: coefficient counts do not match the hierarchy");
+  const std::vector<std::size_t> offsets = level_vertex_offsets(mesh);
   WaveletCoefficients out;
   out.scale = open.scale;
   out.details.resize(open.details.size());

@@ -76,8 +76,10 @@ std::string shared_mesh(const char* name) {
   return !path.empty() && fs::exists(path) ? path : std::string();
 }
 
-// Measured (2026-12-16, face-point metric, 50K samples): Butterfly 40.0 / 47.0 / 54.1 dB,
-// Loop 36.1 / 42.5 / 49.0 dB.
+// Measured (2026-12-16 evening, face-point metric, 50K samples): Butterfly 40.4 / 47.0 /
+// 53.8 dB, Loop 35.8 / 42.2 / 49.8 dB (before the chart-hole change of the remesher: 40.0 /
+// 47.0 / 54.1 and 36.1 / 42.5 / 49.0; low rates of this small molecule move by ~0.5 dB with
+// any change of its remesh).
 TEST(EndToEnd, MoleculeButterfly) {
   check_rate_distortion(molecule(test::make_temp_dir()), "", {"butterfly", {37.5, 43.5, 48.0}});
 }
@@ -85,8 +87,8 @@ TEST(EndToEnd, MoleculeLoop) {
   check_rate_distortion(molecule(test::make_temp_dir()), "", {"loop", {35.5, 41.5, 46.5}});
 }
 
-// Measured (base 58, the automatic choice; 2026-12-16, face-point metric): Butterfly
-// 54.1 / 60.0 / 65.5 dB, Loop 48.2 / 55.3 / 61.2 dB.
+// Measured (base 58, the automatic choice; 2026-12-16, face-point metric, re-measured in the
+// evening): Butterfly 54.1 / 60.0 / 65.5 dB, Loop 48.2 / 55.3 / 61.2 dB.
 TEST(EndToEnd, SharedMaxPlanckButterfly) {
   const std::string path = shared_mesh("max-planck-5k.off");
   if (path.empty()) GTEST_SKIP() << "../shared/data/meshes/max-planck-5k.off absent: shared-mesh test skipped";

@@ -281,8 +281,9 @@ TEST(Wavelet, TransformsAreLinear) {
 
 // Closed-loop analysis: with an identity quantizer it gives the open-loop
 // details (the decoded levels are the exact ones); with a rounding quantizer
-// the inverse of the rounded details puts every Butterfly vertex within its
-// own rounding error of its position (no error carried from coarser levels),
+// the inverse of the rounded details puts every Butterfly vertex, and every
+// Loop vertex of the finest level, within its own rounding error of its
+// position (no error carried from coarser levels),
 // where the open-loop details rounded the same way carry the coarse errors
 // down. Hand-made worst case: a parent edge 1e-6 of the diagonal long (base
 // vertex 1 moved next to vertex 0), whose frame the rounding of its
@@ -296,7 +297,7 @@ TEST(Wavelet, ClosedLoopDetailsBoundTheErrorPerVertex) {
   for (WaveletTransform t : kTransforms) {
     const WaveletCoefficients open = forward_transform(mesh, x, t).value();
     const WaveletCoefficients same =
-        closed_loop_details(mesh, open, t, open.scale, [](std::uint32_t, int, Vec3d d) { return d; });
+        closed_loop_details(mesh, open, t, open.scale, [](std::uint32_t, int, Vec3d d) { return d; }).value();
     for (std::size_t i = 0; i < open.details.size(); ++i)
       EXPECT_LE(norm(same.details[i] - open.details[i]), 1e-12 * diag) << name(t) << " detail " << i;
   }
@@ -304,24 +305,35 @@ TEST(Wavelet, ClosedLoopDetailsBoundTheErrorPerVertex) {
   const auto round_to_step = [step](Vec3d d) {
     return Vec3d{std::round(d.x / step) * step, std::round(d.y / step) * step, std::round(d.z / step) * step};
   };
-  const WaveletCoefficients open = forward_transform(mesh, x, WaveletTransform::Butterfly).value();
-  WaveletCoefficients rounded_scale = open;
-  for (Vec3d& p : rounded_scale.scale) p = round_to_step(p);
-  const WaveletCoefficients closed = closed_loop_details(mesh, open, WaveletTransform::Butterfly, rounded_scale.scale,
-                                                         [&](std::uint32_t, int, Vec3d d) { return round_to_step(d); });
-  WaveletCoefficients closed_q = closed, open_q = rounded_scale;
-  closed_q.scale = rounded_scale.scale;
-  for (Vec3d& d : closed_q.details) d = round_to_step(d);
-  for (Vec3d& d : open_q.details) d = round_to_step(d);
-  const std::vector<Vec3d> yc = inverse_transform(mesh, closed_q, WaveletTransform::Butterfly);
-  const std::vector<Vec3d> yo = inverse_transform(mesh, open_q, WaveletTransform::Butterfly);
-  double worst_closed = 0, worst_open = 0;
-  for (std::size_t v = 0; v < x.size(); ++v) {
-    worst_closed = std::max(worst_closed, norm(yc[v] - x[v]));
-    worst_open = std::max(worst_open, norm(yo[v] - x[v]));
+  for (WaveletTransform t : kTransforms) {
+    const WaveletCoefficients open = forward_transform(mesh, x, t).value();
+    WaveletCoefficients rounded_scale = open;
+    for (Vec3d& p : rounded_scale.scale) p = round_to_step(p);
+    const WaveletCoefficients closed =
+        closed_loop_details(mesh, open, t, rounded_scale.scale, [&](std::uint32_t, int, Vec3d d) { return round_to_step(d); })
+            .value();
+    WaveletCoefficients closed_q = closed, open_q = rounded_scale;
+    closed_q.scale = rounded_scale.scale;
+    for (Vec3d& d : closed_q.details) d = round_to_step(d);
+    for (Vec3d& d : open_q.details) d = round_to_step(d);
+    const std::vector<Vec3d> yc = inverse_transform(mesh, closed_q, t);
+    const std::vector<Vec3d> yo = inverse_transform(mesh, open_q, t);
+    double worst_closed = 0, worst_open = 0;
+    for (std::size_t v = mesh.num_base_vertices(); v < x.size(); ++v) {
+      // Butterfly interpolates, so an odd vertex's target is x. Loop's is
+      // its open-loop control point, equal to x only where no finer level
+      // moves it: here (uniform, J = 3) at the finest level.
+      if (t == WaveletTransform::Loop && mesh.birth_level(static_cast<std::uint32_t>(v)) != mesh.depth()) continue;
+      worst_closed = std::max(worst_closed, norm(yc[v] - x[v]));
+      worst_open = std::max(worst_open, norm(yo[v] - x[v]));
+    }
+    // One rounding in an orthonormal frame: these vertices are placed last,
+    // from the decoded coarser points their details were computed against.
+    EXPECT_LE(worst_closed, 0.5 * std::sqrt(3.0) * step * (1 + 1e-9)) << name(t);
+    // What the closed loop removes (measured: Butterfly 212x, Loop 4.6x: its
+    // smoothing spreads the turned frame's error instead of passing it on).
+    EXPECT_GT(worst_open, (t == WaveletTransform::Butterfly ? 50.0 : 2.0) * worst_closed) << name(t);
   }
-  EXPECT_LE(worst_closed, 0.5 * std::sqrt(3.0) * step * (1 + 1e-9));  // one rounding, orthonormal frame
-  EXPECT_GT(worst_open, 10.0 * worst_closed);                        // what the closed loop removes
 }
 
 }  // namespace
