@@ -70,8 +70,17 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
       return invalid_mesh("encode: the hierarchy is not canonical");
   const WaveletTransform transform =
       options.transform == CodecTransform::Loop ? WaveletTransform::Loop : WaveletTransform::Butterfly;
-  NMC_ASSIGN_OR_RETURN(WaveletCoefficients coefficients, forward_transform(mesh, surface.positions, transform));
   const std::uint32_t v0 = static_cast<std::uint32_t>(mesh.num_base_vertices());
+  // Scale points and (Loop) the open-loop analysis that the closed loop below
+  // refines. Butterfly interpolates: its scale points are the base vertices,
+  // and the closed loop is its whole analysis (it reads no open-loop detail).
+  WaveletCoefficients coefficients;
+  if (transform == WaveletTransform::Loop) {
+    NMC_ASSIGN_OR_RETURN(coefficients, forward_transform(mesh, surface.positions, transform));
+  } else {
+    coefficients.scale.assign(surface.positions.begin(), surface.positions.begin() + v0);
+    coefficients.details.resize(mesh.num_vertices() - v0);
+  }
 
   // Base connectivity, and the base as the decoder will number it.
   TriangleMesh base;
@@ -122,7 +131,7 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
       for (int c = 0; c < 3; ++c)
         scale_decoded[own_of[d]][c] =
             bbox_min[c] + static_cast<double>(zin.base_q[3 * std::size_t{d} + static_cast<std::size_t>(c)]) * step;
-    NMC_ASSIGN_OR_RETURN(coefficients, closed_loop_details(mesh, coefficients, transform, scale_decoded,
+    NMC_ASSIGN_OR_RETURN(coefficients, closed_loop_details(mesh, surface.positions, coefficients, transform, scale_decoded,
                                                            [&](std::uint32_t, int level, Vec3d d) {
                                                              Vec3d q;
                                                              for (int c = 0; c < 3; ++c)

@@ -45,8 +45,8 @@ struct WaveletCoefficients {
 Result<WaveletCoefficients> forward_transform(const SemiRegularMesh& mesh, std::span<const Vec3d> positions,
                                               WaveletTransform transform);
 
-// Closed-loop analysis (encoder side). `open` is the forward transform of the
-// positions; `scale_decoded` the level-0 points as a decoder will hold them
+// Closed-loop analysis (encoder side). `open` is the forward transform of
+// `positions`; `scale_decoded` the level-0 points as a decoder will hold them
 // (quantized). Level by level from the coarsest, each odd vertex's detail is
 // recomputed against the prediction and frame of the *decoded* coarser level
 // (the inverse transform of the quantized coefficients so far), and
@@ -60,11 +60,12 @@ Result<WaveletCoefficients> forward_transform(const SemiRegularMesh& mesh, std::
 // the decoder's hierarchy, every coded vertex of the whole stream is then
 // within its own quantization error. With Loop the decoder's even rule moves
 // the vertices of the faces it splits, which need not be the encoder's, so
-// only the levels' own errors are removed. InvalidArgument on size mismatch.
+// only the levels' own errors are removed. Butterfly reads only `open.scale`
+// (its targets are the positions). InvalidArgument on size mismatch.
 using DetailQuantizer = std::function<Vec3d(std::uint32_t vertex, int level, Vec3d detail)>;
-Result<WaveletCoefficients> closed_loop_details(const SemiRegularMesh& mesh, const WaveletCoefficients& open,
-                                                WaveletTransform transform, std::span<const Vec3d> scale_decoded,
-                                                const DetailQuantizer& quantize);
+Result<WaveletCoefficients> closed_loop_details(const SemiRegularMesh& mesh, std::span<const Vec3d> positions,
+                                                const WaveletCoefficients& open, WaveletTransform transform,
+                                                std::span<const Vec3d> scale_decoded, const DetailQuantizer& quantize);
 
 // Inverse transform: the positions of every vertex.
 std::vector<Vec3d> inverse_transform(const SemiRegularMesh& mesh, const WaveletCoefficients& coefficients,

@@ -74,27 +74,49 @@ Result<WaveletCoefficients> forward_transform(const SemiRegularMesh& mesh, std::
   return out;
 }
 
-Result<WaveletCoefficients> closed_loop_details(const SemiRegularMesh& mesh, const WaveletCoefficients& open,
-                                                WaveletTransform transform, std::span<const Vec3d> scale_decoded,
-                                                const DetailQuantizer& quantize) {
+Result<WaveletCoefficients> closed_loop_details(const SemiRegularMesh& mesh, std::span<const Vec3d> positions,
+                                                const WaveletCoefficients& open, WaveletTransform transform,
+                                                std::span<const Vec3d> scale_decoded, const DetailQuantizer& quantize) {
   const std::size_t base = mesh.num_base_vertices();
-  if (open.scale.size() != base || scale_decoded.size() != base || open.details.size() != mesh.num_vertices() - base)
+  if (positions.size() != mesh.num_vertices() || open.scale.size() != base || scale_decoded.size() != base ||
+      open.details.size() != mesh.num_vertices() - base)
     return invalid_argument("closed_loop_details: coefficient counts do not match the hierarchy");
   const std::vector<std::size_t> offsets = level_vertex_offsets(mesh);
   WaveletCoefficients out;
   out.scale = open.scale;
   out.details.resize(open.details.size());
   Stencil scratch;
-  // exact: the open-loop inverse (the encoder's own hierarchy, level j);
-  // decoded: what a decoder of the quantized coefficients holds at level j.
-  std::vector<Vec3d> exact(open.scale.begin(), open.scale.end());
+  // decoded: what a decoder of the quantized coefficients holds (level j
+  // points at ids [0, V_j)).
   std::vector<Vec3d> decoded(scale_decoded.begin(), scale_decoded.end());
+  if (transform == WaveletTransform::Butterfly) {
+    // Interpolating: an odd vertex's target is its position, and coarser
+    // points never move, so one pass does the analysis and the decoder's
+    // step, p + frame.to_global(q) exactly as inverse_level computes it.
+    decoded.resize(mesh.num_vertices());
+    for (int level = 0; level < mesh.depth(); ++level) {
+      const std::size_t v_begin = offsets[static_cast<std::size_t>(level)];
+      const std::size_t v_end = offsets[static_cast<std::size_t>(level) + 1];
+      const std::span<const Vec3d> coarse(decoded.data(), v_begin);
+      for (std::size_t v = v_begin; v < v_end; ++v) {
+        const EdgeRef e = mesh.parent_edge(static_cast<std::uint32_t>(v));
+        const Vec3d p = predict(mesh, level, e, transform, coarse, scratch);
+        const Frame frame = local_frame(mesh, level, e, coarse);
+        const Vec3d d = frame.to_local(positions[v] - p);
+        out.details[v - base] = d;
+        decoded[v] = p + frame.to_global(quantize(static_cast<std::uint32_t>(v), level, d));
+      }
+    }
+    return out;
+  }
+  // Loop: the target of an odd vertex is its level-(j+1) control point in the
+  // open-loop hierarchy (`exact`), and the decoder's even rule moves the
+  // coarser points, so each level runs the decoder's own step.
+  std::vector<Vec3d> exact(open.scale.begin(), open.scale.end());
   std::vector<Vec3d> quantized(open.details.size());  // as the decoder will read them
   for (int level = 0; level < mesh.depth(); ++level) {
     const std::size_t v_begin = offsets[static_cast<std::size_t>(level)];
     const std::size_t v_end = offsets[static_cast<std::size_t>(level) + 1];
-    // The target of each odd vertex: its level-(j+1) point in the open-loop
-    // hierarchy (Butterfly: its position; Loop: its control point there).
     inverse_level(mesh, level, transform, exact, open.details);
     for (std::size_t v = v_begin; v < v_end; ++v) {
       const EdgeRef e = mesh.parent_edge(static_cast<std::uint32_t>(v));
@@ -103,7 +125,6 @@ Result<WaveletCoefficients> closed_loop_details(const SemiRegularMesh& mesh, con
       out.details[v - base] = d;
       quantized[v - base] = quantize(static_cast<std::uint32_t>(v), level, d);
     }
-    // The decoder's step, with exactly its inputs.
     inverse_level(mesh, level, transform, decoded, quantized);
   }
   return out;

@@ -297,7 +297,7 @@ TEST(Wavelet, ClosedLoopDetailsBoundTheErrorPerVertex) {
   for (WaveletTransform t : kTransforms) {
     const WaveletCoefficients open = forward_transform(mesh, x, t).value();
     const WaveletCoefficients same =
-        closed_loop_details(mesh, open, t, open.scale, [](std::uint32_t, int, Vec3d d) { return d; }).value();
+        closed_loop_details(mesh, x, open, t, open.scale, [](std::uint32_t, int, Vec3d d) { return d; }).value();
     for (std::size_t i = 0; i < open.details.size(); ++i)
       EXPECT_LE(norm(same.details[i] - open.details[i]), 1e-12 * diag) << name(t) << " detail " << i;
   }
@@ -310,7 +310,7 @@ TEST(Wavelet, ClosedLoopDetailsBoundTheErrorPerVertex) {
     WaveletCoefficients rounded_scale = open;
     for (Vec3d& p : rounded_scale.scale) p = round_to_step(p);
     const WaveletCoefficients closed =
-        closed_loop_details(mesh, open, t, rounded_scale.scale, [&](std::uint32_t, int, Vec3d d) { return round_to_step(d); })
+        closed_loop_details(mesh, x, open, t, rounded_scale.scale, [&](std::uint32_t, int, Vec3d d) { return round_to_step(d); })
             .value();
     WaveletCoefficients closed_q = closed, open_q = rounded_scale;
     closed_q.scale = rounded_scale.scale;
