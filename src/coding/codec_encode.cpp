@@ -79,7 +79,6 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
     NMC_ASSIGN_OR_RETURN(coefficients, forward_transform(mesh, surface.positions, transform));
   } else {
     coefficients.scale.assign(surface.positions.begin(), surface.positions.begin() + v0);
-    coefficients.details.resize(mesh.num_vertices() - v0);
   }
 
   // Base connectivity, and the base as the decoder will number it.
@@ -131,7 +130,7 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
       for (int c = 0; c < 3; ++c)
         scale_decoded[own_of[d]][c] =
             bbox_min[c] + static_cast<double>(zin.base_q[3 * std::size_t{d} + static_cast<std::size_t>(c)]) * step;
-    NMC_ASSIGN_OR_RETURN(coefficients, closed_loop_details(mesh, surface.positions, coefficients, transform, scale_decoded,
+    NMC_ASSIGN_OR_RETURN(coefficients.details, closed_loop_details(mesh, surface.positions, coefficients, transform, scale_decoded,
                                                            [&](std::uint32_t, int level, Vec3d d) {
                                                              Vec3d q;
                                                              for (int c = 0; c < 3; ++c)

@@ -11,7 +11,7 @@ namespace nmc {
 
 using detail::even_handles;
 using detail::EvenHandle;
-using detail::predict;
+using detail::odd_step;
 std::vector<std::size_t> level_vertex_offsets(const SemiRegularMesh& mesh) {
   std::vector<std::size_t> offsets(static_cast<std::size_t>(mesh.num_levels()) + 1, 0);
   for (std::uint32_t v = 0; v < mesh.num_vertices(); ++v) ++offsets[static_cast<std::size_t>(mesh.birth_level(v)) + 1];
@@ -44,9 +44,7 @@ void inverse_level_in_place(const SemiRegularMesh& mesh, int level, WaveletTrans
   }
   for (std::size_t v = v_begin; v < v_end; ++v) {
     const EdgeRef e = mesh.parent_edge(static_cast<std::uint32_t>(v));
-    const Vec3d p = predict(mesh, level, e, transform, coarse, scratch);
-    const Frame frame = local_frame(mesh, level, e, coarse);
-    data[v] = p + frame.to_global(data[v]);
+    data[v] = odd_step(mesh, level, e, transform, coarse, scratch).apply(data[v]);
   }
 }
 

@@ -51,8 +51,8 @@ Result<WaveletCoefficients> forward_transform(const SemiRegularMesh& mesh, std::
 // recomputed against the prediction and frame of the *decoded* coarser level
 // (the inverse transform of the quantized coefficients so far), and
 // `quantize(vertex, level, detail)` gives the value the decoder will see
-// (`level`: the edge level, birth level - 1). The returned details are the
-// unquantized closed-loop ones. Why: the frame of a very short parent edge
+// (`level`: the edge level, birth level - 1). Returns the unquantized
+// closed-loop details (the scale points are the caller's). Why: the frame of a very short parent edge
 // turns by a large angle under a small position error, so open-loop details,
 // applied in the decoder's slightly different frames, can land far from
 // their vertex (measured: 4.6 % of the diagonal on the molecule at 20 bits).
@@ -60,12 +60,13 @@ Result<WaveletCoefficients> forward_transform(const SemiRegularMesh& mesh, std::
 // the decoder's hierarchy, every coded vertex of the whole stream is then
 // within its own quantization error. With Loop the decoder's even rule moves
 // the vertices of the faces it splits, which need not be the encoder's, so
-// only the levels' own errors are removed. Butterfly reads only `open.scale`
-// (its targets are the positions). InvalidArgument on size mismatch.
+// only the levels' own errors are removed. Butterfly does not read `open`
+// (its targets are the positions; it may be empty). InvalidArgument on size
+// mismatch.
 using DetailQuantizer = std::function<Vec3d(std::uint32_t vertex, int level, Vec3d detail)>;
-Result<WaveletCoefficients> closed_loop_details(const SemiRegularMesh& mesh, std::span<const Vec3d> positions,
-                                                const WaveletCoefficients& open, WaveletTransform transform,
-                                                std::span<const Vec3d> scale_decoded, const DetailQuantizer& quantize);
+Result<std::vector<Vec3d>> closed_loop_details(const SemiRegularMesh& mesh, std::span<const Vec3d> positions,
+                                               const WaveletCoefficients& open, WaveletTransform transform,
+                                               std::span<const Vec3d> scale_decoded, const DetailQuantizer& quantize);
 
 // Inverse transform: the positions of every vertex.
 std::vector<Vec3d> inverse_transform(const SemiRegularMesh& mesh, const WaveletCoefficients& coefficients,

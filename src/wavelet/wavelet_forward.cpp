@@ -13,7 +13,8 @@ namespace nmc {
 
 using detail::even_handles;
 using detail::EvenHandle;
-using detail::predict;
+using detail::odd_step;
+using detail::OddStep;
 
 Result<WaveletCoefficients> forward_transform(const SemiRegularMesh& mesh, std::span<const Vec3d> positions,
                                               WaveletTransform transform) {
@@ -65,8 +66,7 @@ Result<WaveletCoefficients> forward_transform(const SemiRegularMesh& mesh, std::
     }
     for (std::size_t v = v_begin; v < v_end; ++v) {
       const EdgeRef e = mesh.parent_edge(static_cast<std::uint32_t>(v));
-      const Vec3d p = predict(mesh, level, e, transform, coarse, scratch);
-      out.details[v - base] = local_frame(mesh, level, e, coarse).to_local(fine[v] - p);
+      out.details[v - base] = odd_step(mesh, level, e, transform, coarse, scratch).analyze(fine[v]);
     }
     fine = std::move(coarse);
   }
@@ -74,25 +74,24 @@ Result<WaveletCoefficients> forward_transform(const SemiRegularMesh& mesh, std::
   return out;
 }
 
-Result<WaveletCoefficients> closed_loop_details(const SemiRegularMesh& mesh, std::span<const Vec3d> positions,
-                                                const WaveletCoefficients& open, WaveletTransform transform,
-                                                std::span<const Vec3d> scale_decoded, const DetailQuantizer& quantize) {
+Result<std::vector<Vec3d>> closed_loop_details(const SemiRegularMesh& mesh, std::span<const Vec3d> positions,
+                                               const WaveletCoefficients& open, WaveletTransform transform,
+                                               std::span<const Vec3d> scale_decoded, const DetailQuantizer& quantize) {
   const std::size_t base = mesh.num_base_vertices();
-  if (positions.size() != mesh.num_vertices() || open.scale.size() != base || scale_decoded.size() != base ||
-      open.details.size() != mesh.num_vertices() - base)
+  const bool loop = transform == WaveletTransform::Loop;
+  if (positions.size() != mesh.num_vertices() || scale_decoded.size() != base ||
+      (loop && (open.scale.size() != base || open.details.size() != mesh.num_vertices() - base)))
     return invalid_argument("closed_loop_details: coefficient counts do not match the hierarchy");
   const std::vector<std::size_t> offsets = level_vertex_offsets(mesh);
-  WaveletCoefficients out;
-  out.scale = open.scale;
-  out.details.resize(open.details.size());
+  std::vector<Vec3d> details(mesh.num_vertices() - base);
   Stencil scratch;
   // decoded: what a decoder of the quantized coefficients holds (level j
   // points at ids [0, V_j)).
   std::vector<Vec3d> decoded(scale_decoded.begin(), scale_decoded.end());
-  if (transform == WaveletTransform::Butterfly) {
+  if (!loop) {
     // Interpolating: an odd vertex's target is its position, and coarser
     // points never move, so one pass does the analysis and the decoder's
-    // step, p + frame.to_global(q) exactly as inverse_level computes it.
+    // step (OddStep::apply, as the inverse).
     decoded.resize(mesh.num_vertices());
     for (int level = 0; level < mesh.depth(); ++level) {
       const std::size_t v_begin = offsets[static_cast<std::size_t>(level)];
@@ -100,34 +99,32 @@ Result<WaveletCoefficients> closed_loop_details(const SemiRegularMesh& mesh, std
       const std::span<const Vec3d> coarse(decoded.data(), v_begin);
       for (std::size_t v = v_begin; v < v_end; ++v) {
         const EdgeRef e = mesh.parent_edge(static_cast<std::uint32_t>(v));
-        const Vec3d p = predict(mesh, level, e, transform, coarse, scratch);
-        const Frame frame = local_frame(mesh, level, e, coarse);
-        const Vec3d d = frame.to_local(positions[v] - p);
-        out.details[v - base] = d;
-        decoded[v] = p + frame.to_global(quantize(static_cast<std::uint32_t>(v), level, d));
+        const OddStep step = odd_step(mesh, level, e, transform, coarse, scratch);
+        const Vec3d d = step.analyze(positions[v]);
+        details[v - base] = d;
+        decoded[v] = step.apply(quantize(static_cast<std::uint32_t>(v), level, d));
       }
     }
-    return out;
+    return details;
   }
   // Loop: the target of an odd vertex is its level-(j+1) control point in the
   // open-loop hierarchy (`exact`), and the decoder's even rule moves the
   // coarser points, so each level runs the decoder's own step.
   std::vector<Vec3d> exact(open.scale.begin(), open.scale.end());
-  std::vector<Vec3d> quantized(open.details.size());  // as the decoder will read them
+  std::vector<Vec3d> quantized(details.size());  // as the decoder will read them
   for (int level = 0; level < mesh.depth(); ++level) {
     const std::size_t v_begin = offsets[static_cast<std::size_t>(level)];
     const std::size_t v_end = offsets[static_cast<std::size_t>(level) + 1];
     inverse_level(mesh, level, transform, exact, open.details);
     for (std::size_t v = v_begin; v < v_end; ++v) {
       const EdgeRef e = mesh.parent_edge(static_cast<std::uint32_t>(v));
-      const Vec3d p = predict(mesh, level, e, transform, decoded, scratch);
-      const Vec3d d = local_frame(mesh, level, e, decoded).to_local(exact[v] - p);
-      out.details[v - base] = d;
+      const Vec3d d = odd_step(mesh, level, e, transform, decoded, scratch).analyze(exact[v]);
+      details[v - base] = d;
       quantized[v - base] = quantize(static_cast<std::uint32_t>(v), level, d);
     }
     inverse_level(mesh, level, transform, decoded, quantized);
   }
-  return out;
+  return details;
 }
 
 }  // namespace nmc

@@ -18,6 +18,21 @@ inline Vec3d predict(const SemiRegularMesh& mesh, int level, EdgeRef e, WaveletT
   return apply_stencil(scratch, positions);
 }
 
+// Odd vertex v (born at level+1) as both halves of the transform see it: the
+// prediction and frame from the level's positions. The inverse places the
+// vertex at apply(detail), the analysis gives analyze(point); the encoder's
+// closed loop calls apply() to step exactly as the decoder does.
+struct OddStep {
+  Vec3d prediction;
+  Frame frame;
+  Vec3d apply(Vec3d detail) const { return prediction + frame.to_global(detail); }
+  Vec3d analyze(Vec3d point) const { return frame.to_local(point - prediction); }
+};
+inline OddStep odd_step(const SemiRegularMesh& mesh, int level, EdgeRef e, WaveletTransform transform,
+                        std::span<const Vec3d> positions, Stencil& scratch) {
+  return {predict(mesh, level, e, transform, positions, scratch), local_frame(mesh, level, e, positions)};
+}
+
 // For each vertex of level j that is a corner of a split face of level j:
 // one (face, corner) handle to read its ring from; others have kNoIndex.
 struct EvenHandle {

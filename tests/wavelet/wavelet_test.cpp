@@ -296,10 +296,11 @@ TEST(Wavelet, ClosedLoopDetailsBoundTheErrorPerVertex) {
   x[1] = x[0] + Vec3d{1e-6 * diag, 0, 0};  // base vertices 0 and 1 share an edge of the torus grid
   for (WaveletTransform t : kTransforms) {
     const WaveletCoefficients open = forward_transform(mesh, x, t).value();
-    const WaveletCoefficients same =
+    const std::vector<Vec3d> same =
         closed_loop_details(mesh, x, open, t, open.scale, [](std::uint32_t, int, Vec3d d) { return d; }).value();
+    ASSERT_EQ(same.size(), open.details.size());
     for (std::size_t i = 0; i < open.details.size(); ++i)
-      EXPECT_LE(norm(same.details[i] - open.details[i]), 1e-12 * diag) << name(t) << " detail " << i;
+      EXPECT_LE(norm(same[i] - open.details[i]), 1e-12 * diag) << name(t) << " detail " << i;
   }
   const double step = 1e-3 * diag;
   const auto round_to_step = [step](Vec3d d) {
@@ -309,11 +310,10 @@ TEST(Wavelet, ClosedLoopDetailsBoundTheErrorPerVertex) {
     const WaveletCoefficients open = forward_transform(mesh, x, t).value();
     WaveletCoefficients rounded_scale = open;
     for (Vec3d& p : rounded_scale.scale) p = round_to_step(p);
-    const WaveletCoefficients closed =
+    WaveletCoefficients closed_q = rounded_scale, open_q = rounded_scale;
+    closed_q.details =
         closed_loop_details(mesh, x, open, t, rounded_scale.scale, [&](std::uint32_t, int, Vec3d d) { return round_to_step(d); })
             .value();
-    WaveletCoefficients closed_q = closed, open_q = rounded_scale;
-    closed_q.scale = rounded_scale.scale;
     for (Vec3d& d : closed_q.details) d = round_to_step(d);
     for (Vec3d& d : open_q.details) d = round_to_step(d);
     const std::vector<Vec3d> yc = inverse_transform(mesh, closed_q, t);
