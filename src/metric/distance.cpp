@@ -24,7 +24,6 @@
 #include <new>
 #include <string>
 #include <thread>
-#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -240,14 +239,14 @@ CornerKey corner_key(const TriangleMesh& mesh, const Triangle& t) {
 }
 
 struct CornerKeyHash {
-  std::size_t operator()(const CornerKey& key) const {
+  std::uint64_t operator()(const CornerKey& key) const {
     std::uint64_t h = 0x9E3779B97F4A7C15ull;
     for (const Vec3d& c : key.corners) {
       for (int k = 0; k < 3; ++k) {
         h ^= std::bit_cast<std::uint64_t>(c[k]) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
       }
     }
-    return static_cast<std::size_t>(h);
+    return h;
   }
 };
 
@@ -275,13 +274,27 @@ void sort_spatially(std::vector<SurfaceSample>& samples, std::vector<std::pair<s
 }  // namespace
 
 std::vector<std::uint8_t> faces_shared_with(const TriangleMesh& from, const TriangleMesh& to) {
-  // Only looked up, never iterated: the hash order cannot leak into results.
-  std::unordered_set<CornerKey, CornerKeyHash> target;
-  target.reserve(to.triangles.size());
-  for (const Triangle& t : to.triangles) target.insert(corner_key(to, t));
+  // A sorted array of (hash, face) pairs instead of a hash set of keys: one
+  // allocation instead of one per face (the set was a fifth of a metric run
+  // on a 400K-face decoding). Equal hashes are confirmed on the corners, so
+  // a collision never marks a face; ties sort by face, so the result cannot
+  // depend on the sort.
+  const CornerKeyHash hash;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> target(to.triangles.size());
+  for (std::size_t f = 0; f < to.triangles.size(); ++f)
+    target[f] = {hash(corner_key(to, to.triangles[f])), static_cast<std::uint32_t>(f)};
+  std::sort(target.begin(), target.end());
   std::vector<std::uint8_t> shared(from.triangles.size(), 0);
   for (std::size_t f = 0; f < from.triangles.size(); ++f) {
-    shared[f] = target.count(corner_key(from, from.triangles[f])) ? 1 : 0;
+    const CornerKey key = corner_key(from, from.triangles[f]);
+    const std::uint64_t h = hash(key);
+    auto it = std::lower_bound(target.begin(), target.end(), std::pair{h, std::uint32_t{0}});
+    for (; it != target.end() && it->first == h; ++it) {
+      if (corner_key(to, to.triangles[it->second]) == key) {
+        shared[f] = 1;
+        break;
+      }
+    }
   }
   return shared;
 }
