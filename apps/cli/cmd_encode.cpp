@@ -30,6 +30,7 @@ struct EncodeArgs {
   bool keep_tail = false;
   RemeshOptions remesh_options;
   std::size_t metric_samples = 200000;
+  double flatness = DecodeOptions{}.flatness;
   bool json = false, quiet = false;
 };
 
@@ -47,15 +48,16 @@ struct PrefixQuality {
   double psnr_db = 0, rms_rel = 0, max_rel = 0;
 };
 
-// The PSNR of the first `bytes` bytes of the stream, decoded as `nmc decode`
-// does by default, against the input.
+// The PSNR of the first `bytes` bytes of the stream, decoded as `nmc decode
+// --flatness F` does, against the input.
 Result<PrefixQuality> measure_prefix(const std::vector<std::uint8_t>& stream, std::uint64_t bytes,
-                                     const TriangleMesh& input, std::size_t samples) {
+                                     const TriangleMesh& input, const PrefixMeasure& how) {
   DecodeOptions decode_options;
   decode_options.max_bytes = bytes;
+  decode_options.flatness = how.flatness;
   NMC_ASSIGN_OR_RETURN(DecodedMesh decoded, decode(stream, decode_options));
   MetricOptions metric;
-  metric.samples = samples;
+  metric.samples = how.samples;
   Result<ErrorReport> error = measure_error(input, decoded.mesh, metric);
   // A prefix too short to place the base vertices decodes to a mesh without
   // area: no quality at all, not an error.
@@ -76,20 +78,20 @@ std::uint64_t shortest_decodable_prefix(const EncodedStream& stream) {
 // stream. The curve is monotone up to sampling noise (tested), so bisection
 // finds the crossing; the result is measured again to report it.
 Result<PrefixQuality> shortest_prefix_for_psnr(const std::vector<std::uint8_t>& stream, std::uint64_t minimum,
-                                               const TriangleMesh& input, double target, std::size_t samples,
+                                               const TriangleMesh& input, double target, const PrefixMeasure& how,
                                                const Progress& progress) {
-  NMC_ASSIGN_OR_RETURN(PrefixQuality whole, measure_prefix(stream, stream.size(), input, samples));
+  NMC_ASSIGN_OR_RETURN(PrefixQuality whole, measure_prefix(stream, stream.size(), input, how));
   if (whole.psnr_db < target) {
     progress.stage("encode: the whole stream reaches " + std::to_string(whole.psnr_db) + " dB, below the target");
     return whole;
   }
   std::uint64_t lo = minimum, hi = stream.size();  // invariant: hi reaches the target
   PrefixQuality best = whole;
-  NMC_ASSIGN_OR_RETURN(PrefixQuality first, measure_prefix(stream, lo, input, samples));
+  NMC_ASSIGN_OR_RETURN(PrefixQuality first, measure_prefix(stream, lo, input, how));
   if (first.psnr_db >= target) return first;
   while (hi - lo > std::max<std::uint64_t>(1, hi / 200)) {  // within 0.5% of the shortest
     const std::uint64_t mid = lo + (hi - lo) / 2;
-    NMC_ASSIGN_OR_RETURN(PrefixQuality q, measure_prefix(stream, mid, input, samples));
+    NMC_ASSIGN_OR_RETURN(PrefixQuality q, measure_prefix(stream, mid, input, how));
     progress.stage("encode: target search: " + std::to_string(mid) + " bytes: " + std::to_string(q.psnr_db) + " dB");
     if (q.psnr_db >= target) {
       hi = mid;
@@ -109,7 +111,7 @@ Result<PrefixQuality> shortest_prefix_for_psnr(const std::vector<std::uint8_t>& 
 // toward the remesh itself, which lies a little farther from the input
 // than a slightly coarser decoding. Candidates: the whole stream and
 // kTailSteps prefixes, each kTailStep of it shorter than the last.
-Result<std::uint64_t> best_tail_cut(const EncodedStream& encoded, const TriangleMesh& input, std::size_t samples) {
+Result<std::uint64_t> best_tail_cut(const EncodedStream& encoded, const TriangleMesh& input, const PrefixMeasure& how) {
   const std::vector<std::uint8_t>& stream = encoded.bytes;
   const std::uint64_t minimum = shortest_decodable_prefix(encoded);
   constexpr int kTailSteps = 5;
@@ -118,12 +120,12 @@ Result<std::uint64_t> best_tail_cut(const EncodedStream& encoded, const Triangle
   // above the metric's run-to-run spread, which is zero for a fixed seed,
   // but a change of the input's sampling would move it by ~0.01 dB).
   constexpr double kTailMargin = 0.02;
-  NMC_ASSIGN_OR_RETURN(PrefixQuality whole, measure_prefix(stream, stream.size(), input, samples));
+  NMC_ASSIGN_OR_RETURN(PrefixQuality whole, measure_prefix(stream, stream.size(), input, how));
   PrefixQuality best = whole;
   for (int k = 1; k <= kTailSteps; ++k) {
     const auto bytes = static_cast<std::uint64_t>(static_cast<double>(stream.size()) * (1.0 - kTailStep * k));
     if (bytes <= minimum) break;
-    NMC_ASSIGN_OR_RETURN(PrefixQuality q, measure_prefix(stream, bytes, input, samples));
+    NMC_ASSIGN_OR_RETURN(PrefixQuality q, measure_prefix(stream, bytes, input, how));
     if (q.psnr_db > best.psnr_db) best = q;
   }
   return best.psnr_db > whole.psnr_db + kTailMargin ? best.bytes : stream.size();
@@ -203,7 +205,7 @@ int run_encode(const EncodeArgs& args, bool target_given) {
   if (target_given) {
     stage_start = std::chrono::steady_clock::now();
     Result<PrefixQuality> q = shortest_prefix_for_psnr(stream->bytes, shortest_decodable_prefix(*stream), *input_mesh, args.target_psnr,
-                                                       args.metric_samples, progress);
+                                                       {args.metric_samples, args.flatness}, progress);
     if (!q.ok()) return report_error(q.status().with_prefix(args.input));
     reached = *q;
     if (q->bytes < stream->bytes.size()) cut = q->bytes;
@@ -212,7 +214,7 @@ int run_encode(const EncodeArgs& args, bool target_given) {
   if (cut == 0 && input_mesh && !args.keep_tail) {
     stage_start = std::chrono::steady_clock::now();
     progress.stage("encode: measuring the stream's tail against the input");
-    Result<std::uint64_t> tail = best_tail_cut(*stream, *input_mesh, args.metric_samples);
+    Result<std::uint64_t> tail = best_tail_cut(*stream, *input_mesh, {args.metric_samples, args.flatness});
     if (!tail.ok()) return report_error(tail.status().with_prefix(args.input));
     if (*tail < stream->bytes.size()) cut = *tail;
     seconds["tail"] = seconds_since(stage_start);
@@ -295,6 +297,10 @@ Runner add_encode_command(CLI::App& app) {
   add_remesh_options(app, args->remesh_options, "Remesh: ");
   app.add_option("--metric-samples", args->metric_samples, "Samples per direction for --target-psnr and the tail measurement")
       ->check(CLI::Range(std::size_t{1000}, std::size_t{1} << 26))
+      ->capture_default_str();
+  app.add_option("--flatness", args->flatness,
+                 "The decoder's --flatness with which --target-psnr and the tail are measured")
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   app.add_flag("--json", args->json, "Print a JSON report on stdout");
   app.add_flag("-q,--quiet", args->quiet, "No progress on stderr");

@@ -57,6 +57,7 @@ struct RdArgs {
   std::string input, dir = "rd", peers = "draco", transform = "both";
   RemeshOptions remesh;
   std::size_t metric_samples = 300000;
+  double flatness = DecodeOptions{}.flatness;
   bool json = false, quiet = false;
 };
 
@@ -72,6 +73,7 @@ struct RdRun {
   const TriangleMesh* input = nullptr;
   std::size_t vertices = 0;  // referenced vertices of the input: the rate denominator
   MetricOptions metric;
+  double flatness = 0;  // the decoder's, for every prefix
   Progress progress;
   std::vector<RdRow> rows;
   std::vector<std::string> notes;
@@ -229,7 +231,7 @@ Status measure_nmc(RdRun& run, const SemiRegularSurface& surface, CodecTransform
   // As nmc encode does by default: drop the tail where a shorter prefix
   // measures closer to the input.
   const std::uint64_t full_size = stream->bytes.size();
-  Result<std::uint64_t> cut = best_tail_cut(*stream, *run.input, run.metric.samples);
+  Result<std::uint64_t> cut = best_tail_cut(*stream, *run.input, {run.metric.samples, run.flatness});
   if (!cut.ok()) return cut.status();
   if (*cut < full_size) {
     options.max_bytes = *cut;
@@ -250,6 +252,7 @@ Status measure_nmc(RdRun& run, const SemiRegularSurface& surface, CodecTransform
   for (std::uint64_t bytes : prefix_ladder(run.vertices, size)) {
     DecodeOptions decode_options;
     decode_options.max_bytes = bytes;
+    decode_options.flatness = run.flatness;
     const auto decode_start = Clock::now();
     Result<DecodedMesh> decoded = decode(stream->bytes, decode_options);
     const double seconds = seconds_since(decode_start);
@@ -428,6 +431,7 @@ int run_rd(const RdArgs& args) {
   RdRun run;
   run.progress.quiet = args.quiet;
   run.metric.samples = args.metric_samples;
+  run.flatness = args.flatness;
   Result<TriangleMesh> input = read_mesh(args.input);
   if (!input.ok()) return report_error(input.status());
   run.input = &*input;
@@ -523,6 +527,9 @@ Runner add_rd_command(CLI::App& app) {
   app.add_option("--transform", args->transform, "Wavelets to measure: butterfly | loop | both")->capture_default_str();
   app.add_option("--metric-samples", args->metric_samples, "Samples per direction for each measurement")
       ->check(CLI::Range(std::size_t{1000}, std::size_t{1} << 26))
+      ->capture_default_str();
+  app.add_option("--flatness", args->flatness, "The decoder's --flatness for every prefix")
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   add_remesh_options(app, args->remesh, "Remesh: ");
   app.add_flag("--json", args->json, "Print a JSON report on stdout instead of the table");

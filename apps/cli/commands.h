@@ -29,11 +29,18 @@ Runner add_rd_command(CLI::App& app);
 // `prefix` starts each help text ("Remesh: " where other options come first).
 void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string& prefix);
 
+// How a prefix is measured against the input: our metric with `samples`
+// points per direction, on the decoding with this flatness (DecodeOptions).
+struct PrefixMeasure {
+  std::size_t samples = 0;
+  double flatness = 0;
+};
+
 // The length to cut an encoded stream to so that it ends where it is
 // closest to the input: the whole stream unless one of a few prefixes of
 // its last 15 % measures (our metric, `samples` per direction) better by
 // more than 0.02 dB. Used by encode (unless --keep-tail) and rd, so that
 // every curve ends at its best point.
-Result<std::uint64_t> best_tail_cut(const EncodedStream& stream, const TriangleMesh& input, std::size_t samples);
+Result<std::uint64_t> best_tail_cut(const EncodedStream& stream, const TriangleMesh& input, const PrefixMeasure& how);
 
 }  // namespace nmc::cli

@@ -70,8 +70,14 @@ struct DecodeOptions {
   // Use only the first max_bytes bytes of the stream (0: all).
   std::uint64_t max_bytes = 0;
   // Keep splitting leaf faces with zero details while the Butterfly offset
-  // of an edge exceeds flatness · (bbox diagonal); 0 disables.
-  double flatness = 1e-3;
+  // of an edge exceeds flatness · (bbox diagonal); 0 disables. The default
+  // was measured on the shared meshes (docs/RESULTS.md §4, "Flatness"):
+  // against 1e-3 it gains up to 2 dB at mid and high rates (venus at 4 bpv,
+  // Butterfly: 78.9 -> 81.0 dB) for about 2x the output vertices; 1e-4 adds
+  // another dB on Butterfly streams for 2x more, and loses on Loop streams
+  // near full rate (each split moves the face's corners towards the limit
+  // surface). Larger values give lighter meshes.
+  double flatness = 2e-4;
   // No face finer than this level (-1: the stream's depth).
   int max_level = -1;
   // The decoded hierarchy may not exceed this many faces (all levels).

@@ -6,6 +6,12 @@
 // Floors are the measured figures (Release, 2026-12-16) minus 2-3 dB, so a
 // regression of the remesher or the coder fails the test while the
 // run-to-run noise of the metric's sampling (< 0.1 dB) does not.
+//
+// Every command here decodes (and measures prefixes while encoding) with
+// kFlatness = 1e-3, the decoder's default until 2026-12-16: the default
+// 2e-4 gives up to 10x the output vertices on the molecule, which would
+// double this file's time under ASan for no gain there (res 32: within
+// 0.2 dB either way). DefaultFlatnessGainsOnAScan checks the default.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -25,6 +31,8 @@ using test::run_command;
 using test::run_json;
 namespace fs = std::filesystem;
 
+const std::string kFlatness = " --flatness 0.001 ";
+
 // PSNR of a decoded file against the input (50K samples per direction: the
 // sampling noise is a few hundredths of a dB).
 double psnr_of(const std::string& reference, const std::string& decoded) {
@@ -43,8 +51,8 @@ struct Case {
 void check_rate_distortion(const std::string& input, const std::string& extra, const Case& c) {
   std::string dir = test::make_temp_dir();
   const std::string stream = dir + "/x.nmc";
-  nlohmann::json e = run_json("encode -q --json --transform " + c.transform + " " + extra + " '" + input + "' -o " +
-                              stream);
+  nlohmann::json e = run_json("encode -q --json" + kFlatness + "--transform " + c.transform + " " + extra + " '" +
+                              input + "' -o " + stream);
   ASSERT_FALSE(e.is_discarded());
   for (const char* key : {"bytes", "bpv", "input_vertices", "base_vertices", "levels", "seconds", "remesh"})
     EXPECT_TRUE(e.contains(key)) << key;
@@ -53,7 +61,8 @@ void check_rate_distortion(const std::string& input, const std::string& extra, c
   const double bpvs[3] = {1, 2, 4};
   for (int i = 0; i < 3; ++i) {
     const std::string out = dir + "/d" + std::to_string(i) + ".ply";
-    nlohmann::json d = run_json("decode -q --json --bpv " + std::to_string(bpvs[i]) + " " + stream + " -o " + out);
+    nlohmann::json d =
+        run_json("decode -q --json" + kFlatness + "--bpv " + std::to_string(bpvs[i]) + " " + stream + " -o " + out);
     ASSERT_FALSE(d.is_discarded());
     // --bpv counts bits per input (referenced) vertex, rounded up to a byte.
     const double used_bits = 8.0 * d["bytes_used"].get<double>();
@@ -108,8 +117,8 @@ TEST(EndToEnd, SharedMaxPlanckLoop) {
 TEST(EndToEnd, TheTailIsDroppedOnlyWhereItHurts) {
   std::string dir = test::make_temp_dir();
   const std::string input = molecule(dir);
-  nlohmann::json whole = run_json("encode -q --json --keep-tail " + input + " -o " + dir + "/whole.nmc");
-  nlohmann::json trimmed = run_json("encode -q --json " + input + " -o " + dir + "/trimmed.nmc");
+  nlohmann::json whole = run_json("encode -q --json --keep-tail" + kFlatness + input + " -o " + dir + "/whole.nmc");
+  nlohmann::json trimmed = run_json("encode -q --json" + kFlatness + input + " -o " + dir + "/trimmed.nmc");
   ASSERT_FALSE(whole.is_discarded());
   ASSERT_FALSE(trimmed.is_discarded());
   EXPECT_LE(trimmed["bytes"].get<std::uint64_t>(), whole["bytes"].get<std::uint64_t>());
@@ -117,7 +126,7 @@ TEST(EndToEnd, TheTailIsDroppedOnlyWhereItHurts) {
   int i = 0;
   for (const char* name : {"whole", "trimmed"}) {
     const std::string out = dir + "/" + name + ".ply";
-    ASSERT_EQ(run_command(nmc_cmd("decode -q " + dir + "/" + name + ".nmc -o " + out)).exit_code, 0);
+    ASSERT_EQ(run_command(nmc_cmd("decode -q" + kFlatness + dir + "/" + name + ".nmc -o " + out)).exit_code, 0);
     psnr[i++] = psnr_of(input, out);
   }
   EXPECT_GE(psnr[1], psnr[0] - 0.05) << whole["bytes"] << " -> " << trimmed["bytes"] << " bytes";
@@ -129,7 +138,7 @@ TEST(EndToEnd, MaxBytesIsABudget) {
   std::string dir = test::make_temp_dir();
   const std::string input = molecule(dir);
   ASSERT_EQ(run_command(nmc_cmd("remesh -q " + input + " -o " + dir + "/m.nrm")).exit_code, 0);
-  nlohmann::json whole = run_json("encode -q --json " + dir + "/m.nrm -o " + dir + "/whole.nmc");
+  nlohmann::json whole = run_json("encode -q --json" + kFlatness + dir + "/m.nrm -o " + dir + "/whole.nmc");
   for (std::uint64_t budget : {1500, 4000, 9000}) {
     const std::string cut = dir + "/cut" + std::to_string(budget) + ".nmc";
     nlohmann::json j = run_json("encode -q --json --max-bytes " + std::to_string(budget) + " " + dir + "/m.nrm -o " + cut);
@@ -137,12 +146,12 @@ TEST(EndToEnd, MaxBytesIsABudget) {
     EXPECT_LE(j["bytes"].get<std::uint64_t>(), budget);
     EXPECT_LE(fs::file_size(cut), budget);
     EXPECT_GE(fs::file_size(cut), budget - budget / 100) << "the budget should be nearly used";
-    ASSERT_EQ(run_command(nmc_cmd("decode -q " + cut + " -o " + dir + "/a.ply")).exit_code, 0);
+    ASSERT_EQ(run_command(nmc_cmd("decode -q" + kFlatness + cut + " -o " + dir + "/a.ply")).exit_code, 0);
     // The same payload bytes: the cut stream's header declares a shorter
     // payload, whose varint may be shorter than the whole stream's.
     const std::uint64_t prefix = fs::file_size(cut) - j["parts"]["header"].get<std::uint64_t>() +
                                  whole["parts"]["header"].get<std::uint64_t>();
-    ASSERT_EQ(run_command(nmc_cmd("decode -q --max-bytes " + std::to_string(prefix) + " " + dir +
+    ASSERT_EQ(run_command(nmc_cmd("decode -q" + kFlatness + "--max-bytes " + std::to_string(prefix) + " " + dir +
                                   "/whole.nmc -o " + dir + "/b.ply"))
                   .exit_code,
               0);
@@ -164,13 +173,39 @@ TEST(EndToEnd, TargetPsnrIsReachedWithinHalfADecibel) {
   const std::string input = molecule(dir);
   for (double target : {44.0, 48.0}) {
     const std::string out = dir + "/t.nmc";
-    nlohmann::json j = run_json("encode -q --json --metric-samples 50000 --target-psnr " + std::to_string(target) +
+    nlohmann::json j = run_json("encode -q --json" + kFlatness + "--metric-samples 50000 --target-psnr " + std::to_string(target) +
                                 " " + input + " -o " + out);
     ASSERT_FALSE(j.is_discarded());
     ASSERT_TRUE(j.contains("target"));
-    ASSERT_EQ(run_command(nmc_cmd("decode -q " + out + " -o " + dir + "/t.ply")).exit_code, 0);
+    ASSERT_EQ(run_command(nmc_cmd("decode -q" + kFlatness + out + " -o " + dir + "/t.ply")).exit_code, 0);
     const double psnr = psnr_of(input, dir + "/t.ply");
     EXPECT_NEAR(psnr, target, 0.5) << "target " << target << ", bytes " << j["bytes"];
+  }
+}
+
+// The default flatness (2e-4) against the old 1e-3 on a scan: the finer
+// threshold adds the smooth Butterfly surface between decoded vertices.
+// Measured (2026-12-16, base 58, 50K samples): 4 bpv 65.47 -> 66.47 dB,
+// 8 bpv 69.53 -> 71.27 dB, with 3-5x the output vertices.
+TEST(EndToEnd, DefaultFlatnessGainsOnAScan) {
+  const std::string path = shared_mesh("max-planck-5k.off");
+  if (path.empty()) GTEST_SKIP() << "../shared/data/meshes/max-planck-5k.off absent: shared-mesh test skipped";
+  std::string dir = test::make_temp_dir();
+  const std::string stream = dir + "/x.nmc";
+  ASSERT_EQ(run_command(nmc_cmd("encode -q --keep-tail --base-vertices 58 '" + path + "' -o " + stream)).exit_code, 0);
+  for (int bpv : {4, 8}) {
+    double psnr[2];
+    std::uint64_t vertices[2];
+    for (int i = 0; i < 2; ++i) {
+      const std::string out = dir + "/d" + std::to_string(i) + ".ply";
+      nlohmann::json d = run_json("decode -q --json --bpv " + std::to_string(bpv) + (i == 0 ? kFlatness : " ") +
+                                  stream + " -o " + out);
+      ASSERT_FALSE(d.is_discarded());
+      vertices[i] = d["vertices"].get<std::uint64_t>();
+      psnr[i] = psnr_of(path, out);
+    }
+    EXPECT_GE(psnr[1], psnr[0] + 0.5) << bpv << " bpv: default " << psnr[1] << " dB, 1e-3 " << psnr[0] << " dB";
+    EXPECT_GT(vertices[1], vertices[0]) << bpv << " bpv";
   }
 }
 
