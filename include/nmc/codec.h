@@ -72,8 +72,8 @@ struct DecodeOptions {
   // Keep splitting leaf faces with zero details while the Butterfly offset
   // of an edge exceeds flatness · (bbox diagonal); 0 disables. The default
   // was measured on the shared meshes (docs/RESULTS.md §4, "Flatness"):
-  // against 1e-3 it gains up to 2 dB at mid and high rates (venus at 4 bpv,
-  // Butterfly: 78.9 -> 81.0 dB) for about 2x the output vertices; 1e-4 adds
+  // against 1e-3 it gains 1-3.4 dB at mid rates on scans (venus at 4 bpv,
+  // Butterfly: 78.9 -> 81.0 dB) for 1.2-5x the output vertices; 1e-4 adds
   // another dB on Butterfly streams for 2x more, and loses on Loop streams
   // near full rate (each split moves the face's corners towards the limit
   // surface). Larger values give lighter meshes.
