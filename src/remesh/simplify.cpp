@@ -233,7 +233,18 @@ bool Simplifier::try_collapse(std::uint32_t v, std::uint32_t u, const Ring& ring
     Vec3d n_old = cross(in_.positions[t[1]] - in_.positions[t[0]], in_.positions[t[2]] - in_.positions[t[0]]);
     double ln = norm(n_new), lo = norm(n_old);
     if (!(ln > 0) || !(lo > 0) || dot(n_new, n_old) < kMinNormalDot * ln * lo) return false;
-    if (quality(p0, p1, p2) < min_quality_) return false;
+    // A face below the limit is refused only if the collapse makes it worse:
+    // an input sliver that v's ring already holds (iso-surfaces have many)
+    // must not block every collapse through v. Measured: the molecule's base
+    // went from 495 vertices (stuck, 234 of its 1,485 edges shorter than
+    // 1/100 of the median) to its target 71; remesh 77.83 -> 78.81 dB,
+    // non-normal 19.8 -> 9.1 %. dinosaur, fertility, fandisk and rocker-arm
+    // are byte-identical; max-planck-5k reaches 36 base vertices instead of
+    // 58 (70.25 -> 70.58 dB).
+    const double q_new = quality(p0, p1, p2);
+    if (q_new < min_quality_ &&
+        q_new < quality(in_.positions[t[0]], in_.positions[t[1]], in_.positions[t[2]]))
+      return false;
     new_faces.push_back({f, nt});
   }
   // Relocate every parameterized point of the star (and v) into the fan.

@@ -52,6 +52,31 @@ TEST(Simplify, BaseKeepsTopologyOnEveryFamily) {
   }
 }
 
+// An iso-surface full of slivers reaches the automatic base size (0.5·√V):
+// a sliver already in a vertex's ring no longer blocks every collapse through
+// it. Before, the default molecule stuck at 495 of its target 71 vertices,
+// with 234 of its 1,485 base edges shorter than 1/100 of the median edge.
+// Now: 71 vertices.
+TEST(Simplify, SliverIsoSurfaceReachesItsTargetBase) {
+  const TriangleMesh molecule = generate_molecule({}).value();
+  Result<BaseDomain> d = simplify_to_base(molecule, {});
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  const auto target = static_cast<std::size_t>(0.5 * std::sqrt(static_cast<double>(molecule.positions.size())));
+  EXPECT_LE(d->base.positions.size(), target + target / 10) << "target " << target;
+  std::vector<double> lengths;
+  for (const Triangle& t : d->base.triangles)
+    for (int k = 0; k < 3; ++k)
+      lengths.push_back(norm(d->base.positions[t[static_cast<std::size_t>(k)]] -
+                             d->base.positions[t[static_cast<std::size_t>((k + 1) % 3)]]));
+  std::sort(lengths.begin(), lengths.end());
+  const double median = lengths[lengths.size() / 2];
+  const auto short_edges = static_cast<std::size_t>(
+      std::lower_bound(lengths.begin(), lengths.end(), median / 20) - lengths.begin());
+  // Edges shorter than 1/20 of the median: 24 % before (357 of 1,485), 11 %
+  // now (the shortest is still 1/2000 of the median: not solved, see RESULTS §3).
+  EXPECT_LT(short_edges, lengths.size() * 15 / 100) << short_edges << " of " << lengths.size() << " (face sides)";
+}
+
 // Every input vertex sits in a base face with barycentric coordinates in
 // [0, 1] summing to 1 (1e-12: renormalized doubles), and input triangles
 // whose corners share a base face keep their orientation there.
