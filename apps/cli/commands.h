@@ -38,7 +38,7 @@ struct PrefixMeasure {
 
 // The length to cut an encoded stream to so that it ends where it is
 // closest to the input: the whole stream unless one of a few prefixes of
-// its last 15 % measures (our metric, `samples` per direction) better by
+// its last 15 % measures (as `how` says: samples, decoder flatness) better by
 // more than 0.02 dB. Used by encode (unless --keep-tail) and rd, so that
 // every curve ends at its best point.
 Result<std::uint64_t> best_tail_cut(const EncodedStream& stream, const TriangleMesh& input, const PrefixMeasure& how);
