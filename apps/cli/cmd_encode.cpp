@@ -182,6 +182,7 @@ int run_encode(const EncodeArgs& args, bool target_given) {
     remesh_report = {{"mode", args.remesh},
                      {"base_vertices", s.base_vertices},
                      {"base_faces", s.base_faces},
+                     {"base_relaxed", s.base_relaxed},
                      {"levels", s.levels},
                      {"vertices", s.vertices},
                      {"faces", s.faces},

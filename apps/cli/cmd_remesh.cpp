@@ -69,6 +69,7 @@ int run_remesh(RemeshArgs args) {
                 {"input_vertices", s.input_vertices},
                 {"base_vertices", s.base_vertices},
                 {"base_faces", s.base_faces},
+                {"base_relaxed", s.base_relaxed},
                 {"levels", s.levels},
                 {"vertices", s.vertices},
                 {"faces", s.faces},

@@ -9,7 +9,9 @@
 // faces dropped, non-manifold "bow-tie" vertices split into one vertex per
 // fan); simplify it to a base mesh of the same topology by half-edge
 // collapses while parameterizing every input vertex over the base (MAPS);
-// then refine adaptively, largest error first: each new vertex is the hit of
+// relax the base vertices over the surface for well-shaped base triangles
+// (kept only if the remesh measures better than without); then refine
+// adaptively, largest error first: each new vertex is the hit of
 // the line through its Butterfly prediction along the frame normal (the very
 // functions of the wavelet transform) with the input, accepted when its
 // parameter lies inside the edge's two faces without folding them; else the
@@ -27,7 +29,7 @@
 namespace nmc {
 
 struct RemeshOptions {
-  std::size_t base_vertices = 0;  // 0: automatic (the best of 0.2, 0.33, 0.5, 0.8 × sqrt(V), measured)
+  std::size_t base_vertices = 0;  // 0: automatic (the best of 0.2, 0.33, 0.5, 0.8 × sqrt(V), measured); relaxed or not, measured
   int levels = 6;                 // maximum depth J, [1, 12]
   double max_error = 0;           // stop refining faces below this error (relative to the diagonal); 0: none
   std::size_t max_vertices = 0;   // vertex budget; 0: 1.49 x the input's referenced vertices
@@ -39,6 +41,7 @@ struct RemeshOptions {
 struct RemeshStats {
   std::size_t input_vertices = 0;  // referenced
   std::size_t base_vertices = 0, base_faces = 0;
+  bool base_relaxed = false;  // the base's vertices were relaxed (kept only where that measured better)
   int levels = 0;
   std::size_t vertices = 0, faces = 0;
   std::size_t non_normal = 0;

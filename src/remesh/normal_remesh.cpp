@@ -855,10 +855,11 @@ namespace {
 
 // One remesh with a given base size (0: the simplifier's default).
 Result<RemeshResult> remesh_with_base(const TriangleMesh& input, const CleanMesh& clean, const RemeshOptions& options,
-                                      std::size_t base_vertices) {
+                                      std::size_t base_vertices, bool relax) {
   auto start = std::chrono::steady_clock::now();
   SimplifyOptions simplify_options;
   simplify_options.target_vertices = base_vertices;
+  if (!relax) simplify_options.relax_sweeps = 0;
   NMC_ASSIGN_OR_RETURN(BaseDomain domain, simplify_to_base(clean.mesh, simplify_options));
   RemeshResult result;
   result.stats.seconds_simplify = elapsed(start);
@@ -866,6 +867,7 @@ Result<RemeshResult> remesh_with_base(const TriangleMesh& input, const CleanMesh
   result.stats.split_bowties = clean.split_bowties;
   result.stats.base_vertices = domain.base.positions.size();
   result.stats.base_faces = domain.base.triangles.size();
+  result.stats.base_relaxed = domain.relax_moves > 0;
   if (!options.quiet)
     std::fprintf(stderr, "nmc: remesh: base mesh %zu vertices, %zu faces (%.2f s)\n", result.stats.base_vertices,
                  result.stats.base_faces, result.stats.seconds_simplify);
@@ -908,40 +910,59 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
   try {
     NMC_ASSIGN_OR_RETURN(CleanMesh clean, clean_input(input));
     if (!options.quiet) std::fprintf(stderr, "nmc: remesh: %zu vertices\n", clean.mesh.positions.size());
-    if (options.base_vertices != 0) return remesh_with_base(input, clean, options, options.base_vertices);
     // Automatic base size: the quality of the result depends on it, and not
     // monotonically (measured on the shared meshes: the best of these four
     // is 2-6 dB above any fixed choice on some inputs), so remesh with each
     // candidate and keep the one with the smallest error against the input.
+    // Then the same size without base relaxation, kept if it measures
+    // better: relaxation (simplify.h) gains on most inputs (remesh PSNR
+    // +0.3 to +2.7 dB: venus 84.45 -> 85.41, horse 85.21 -> 86.17, molecule
+    // 78.81 -> 81.51) but its local rule cannot see every region it breaks
+    // for the piercing (feline at 178 base vertices 80.30 -> 74.70 dB,
+    // armadillo-43k 72.45 -> 70.08). A forced size (--base-vertices) gets the
+    // same choice between the two.
     const double root = std::sqrt(static_cast<double>(clean.mesh.positions.size()));
     std::optional<RemeshResult> best;
     double best_rms = std::numeric_limits<double>::infinity();
-    // The simplifier stops early where topology or shape forbid further
-    // collapses; a target at or below a base size already reached would give
-    // the same remesh again (the simplifier is deterministic), so skip it.
-    std::size_t reached = 0;
-    for (double factor : kBaseSizeFactors) {
-      const auto target = std::max<std::size_t>(4, static_cast<std::size_t>(factor * root));
-      if (target <= reached) continue;
-      NMC_ASSIGN_OR_RETURN(RemeshResult candidate, remesh_with_base(input, clean, options, target));
+    std::size_t best_target = 0;
+    std::size_t reached = 0;  // the base size of the last candidate
+    auto consider = [&](std::size_t target, bool relax) -> Status {
+      NMC_ASSIGN_OR_RETURN(RemeshResult candidate, remesh_with_base(input, clean, options, target, relax));
       reached = candidate.stats.base_vertices;
       MetricOptions metric;
       metric.samples = kSelectionSamples;
       NMC_ASSIGN_OR_RETURN(ErrorReport error,
                            measure_error(input, candidate.surface->mesh.extract(candidate.surface->positions), metric));
       if (!options.quiet)
-        std::fprintf(stderr, "nmc: remesh: base %zu: %.2f dB\n", candidate.stats.base_vertices, error.psnr_db());
+        std::fprintf(stderr, "nmc: remesh: base %zu%s: %.2f dB\n", candidate.stats.base_vertices,
+                     relax ? "" : " (not relaxed)", error.psnr_db());
       const double seconds = candidate.stats.seconds_simplify + candidate.stats.seconds_refine;
       const double spent = best ? best->stats.seconds_simplify + best->stats.seconds_refine : 0.0;
       if (error.rms < best_rms) {
         best_rms = error.rms;
         best = std::move(candidate);
+        best_target = target;
         // Report the time of every candidate: it was all spent.
         best->stats.seconds_refine += spent;
       } else {
         best->stats.seconds_refine += seconds;
       }
+      return ok_status();
+    };
+    if (options.base_vertices != 0) {
+      NMC_RETURN_IF_ERROR(consider(options.base_vertices, true));
+    } else {
+      // The simplifier stops early where topology or shape forbid further
+      // collapses; a target at or below a base size already reached would
+      // give the same remesh again (the simplifier is deterministic), so
+      // skip it.
+      for (double factor : kBaseSizeFactors) {
+        const auto target = std::max<std::size_t>(4, static_cast<std::size_t>(factor * root));
+        if (target <= reached) continue;
+        NMC_RETURN_IF_ERROR(consider(target, true));
+      }
     }
+    if (best->stats.base_relaxed) NMC_RETURN_IF_ERROR(consider(best_target, false));
     return std::move(*best);
   } catch (const std::bad_alloc&) {
     return resource_limit("remesh: out of memory");

@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "mesh/boundary_edges.h"
+#include "metric/point_triangle.h"
 
 namespace nmc {
 namespace {
@@ -69,6 +70,22 @@ constexpr double kMinQuality = 0.2;
 // bytes than a low-rate stream holds.
 constexpr double kFallbackMinQuality = 0.05;
 constexpr double kMinNormalDot = 0.2;  // new face normal vs the one it replaces (cos ~78°)
+// Relaxation (relax_vertex()): the feature guard. A base vertex's position
+// before relaxation must stay within kRelaxFeatureGap times its ring's mean
+// radius of its new star, plus kRelaxCurvature times the distance of the new
+// position from the old star (on a curved surface both stars sit below the
+// surface by about as much; on a tip or a crease the old position stands far
+// above the new star while the new one lies near the old). Measured (remesh
+// PSNR, automatic base, two sweeps), gap 0.05 against 0.1 / 0.2 / 0.03 without
+// the curvature term: fertility 69.5 / 67.1 / 64.2 / 69.5, fandisk 76.4 /
+// 74.6 / 73.0 / 76.3, dinosaur 73.9 / 73.9 / 69.7 / 73.9; the curvature term
+// with 1 (2): fertility 69.37 (69.11), fandisk 75.92 (75.84), dinosaur 74.06
+// (74.03), rocker-arm 75.74 (75.82), skull 79.46 (79.53), and it lets the
+// vertices of coarse bases on curved shapes move at all (icosphere, torus,
+// cylinder: the worst tenth of the base triangles 0.54 / 0.37 / 0.39 ->
+// 0.62 / 0.43 / 0.51 in quality; without it, unchanged).
+constexpr double kRelaxFeatureGap = 0.05;
+constexpr double kRelaxCurvature = 1.0;
 
 class Simplifier {
  public:
@@ -91,6 +108,8 @@ class Simplifier {
   bool ring_of(std::uint32_t v, Ring& ring) const;
   bool try_collapse(std::uint32_t v, std::uint32_t u, const Ring& ring);
   void push_best(std::uint32_t v);
+  void relax();
+  bool relax_vertex(std::uint32_t b);
   std::size_t valence(std::uint32_t v) const { return vfaces_[v].size() + (boundary_[v] ? 1 : 0); }
 
   const TriangleMesh& in_;
@@ -105,7 +124,8 @@ class Simplifier {
   std::vector<std::uint32_t> version_;
   double min_quality_ = kMinQuality;  // the sliver limit of the current pass (see run())
   std::priority_queue<Candidate> queue_;
-  std::size_t collapses_ = 0;
+  std::size_t collapses_ = 0, relax_moves_ = 0;
+  std::vector<Vec3d> origin_;  // relax(): base vertex -> its position before relaxation
 };
 
 bool Simplifier::ring_of(std::uint32_t v, Ring& ring) const {
@@ -342,6 +362,191 @@ void Simplifier::push_best(std::uint32_t v) {
   if (best < kInfinity) queue_.push({std::max(best, 0.0), v, best_u, version_[v]});
 }
 
+// Relaxation of the base vertices in the parameter domain, for well-shaped
+// base triangles (Guskov, Vidimče, Sweldens, Schröder, "Normal Meshes"
+// (2000): the base vertices are relaxed over the surface through the
+// parameterization). An interior base vertex b moves, inside its star
+// flattened conformally as for a collapse, towards the centroid of its ring's
+// images: to the input vertex of the star whose image is nearest to that
+// point (or to halfway there). The base vertex then still is an input vertex
+// at a corner of its faces, as the remesher's charts assume (a base vertex is
+// representable in every chart of its faces). The star keeps its faces; b's
+// old input vertex and the points parameterized in the star are relocated
+// into the new fan (bijective as in a collapse). A move is kept only if the
+// star's worst face quality in 3D rises, no face turns by more than a
+// collapse may, and every point stays inside the fan.
+bool Simplifier::relax_vertex(std::uint32_t b) {
+  Ring ring;
+  if (!ring_of(b, ring) || !ring.closed) return false;
+  const std::size_t k = ring.vertices.size();
+  const Vec3d pb = in_.positions[b];
+  std::vector<double> angle(k, 0.0), radius(k);
+  double total = 0;
+  for (std::size_t i = 0; i < k; ++i) {
+    radius[i] = norm(in_.positions[ring.vertices[i]] - pb);
+    if (!(radius[i] > 0)) return false;
+  }
+  for (std::size_t i = 0; i < k; ++i) {
+    Vec3d e0 = in_.positions[ring.vertices[i]] - pb, e1 = in_.positions[ring.vertices[(i + 1) % k]] - pb;
+    double a = std::atan2(norm(cross(e0, e1)), dot(e0, e1));
+    if (!(a > 1e-12)) return false;
+    if (i + 1 < k) angle[i + 1] = angle[i] + a;
+    total += a;
+  }
+  const double power = 2.0 * std::numbers::pi / total;
+  std::vector<Vec2> mu(k);
+  Vec2 centroid;
+  for (std::size_t i = 0; i < k; ++i) {
+    double r = std::pow(radius[i] / radius[0], power);
+    mu[i] = {r * std::cos(power * angle[i]), r * std::sin(power * angle[i])};
+    centroid.x += mu[i].x / static_cast<double>(k);
+    centroid.y += mu[i].y / static_cast<double>(k);
+  }
+  // b's corner at `centre`, the ring at mu.
+  auto chart = [&](std::uint32_t w, Vec2 centre) -> Vec2 {
+    if (w == b) return centre;
+    for (std::size_t i = 0; i < k; ++i)
+      if (ring.vertices[i] == w) return mu[i];
+    return {kNaN, kNaN};
+  };
+  // The star's points in the current chart: b's own input vertex at the
+  // origin and the points parameterized in its faces.
+  std::vector<std::uint32_t> points{b};
+  std::vector<Vec2> uv{{0, 0}};
+  for (std::uint32_t f : ring.faces) {
+    const Triangle& t = faces_[f];
+    const Vec2 c0 = chart(t[0], {0, 0}), c1 = chart(t[1], {0, 0}), c2 = chart(t[2], {0, 0});
+    for (std::uint32_t p : face_points_[f]) {
+      const auto& w = params_[p].bary;
+      points.push_back(p);
+      uv.push_back({w[0] * c0.x + w[1] * c1.x + w[2] * c2.x, w[0] * c0.y + w[1] * c1.y + w[2] * c2.y});
+    }
+  }
+  // Worst 3D quality of the star with b at position centre; -1 if a face
+  // turns by more than a collapse may.
+  std::vector<Vec3d> old_normals;
+  for (std::uint32_t f : ring.faces) {
+    const Triangle& t = faces_[f];
+    old_normals.push_back(cross(in_.positions[t[1]] - in_.positions[t[0]], in_.positions[t[2]] - in_.positions[t[0]]));
+  }
+  auto star_quality = [&](Vec3d centre) {
+    double worst = kInfinity;
+    for (std::size_t i = 0; i < ring.faces.size(); ++i) {
+      const Triangle& t = faces_[ring.faces[i]];
+      const Vec3d p0 = t[0] == b ? centre : in_.positions[t[0]], p1 = t[1] == b ? centre : in_.positions[t[1]],
+                  p2 = t[2] == b ? centre : in_.positions[t[2]];
+      worst = std::min(worst, quality(p0, p1, p2));
+      const Vec3d n = cross(p1 - p0, p2 - p0);
+      if (!(dot(n, old_normals[i]) >= kMinNormalDot * norm(n) * norm(old_normals[i]))) return -1.0;
+    }
+    return worst;
+  };
+  const double old_quality = star_quality(pb);
+  std::size_t tried = 0;  // the candidate of the previous step (0: b itself)
+  for (double step : {1.0, 0.5}) {
+    const Vec2 goal = {step * centroid.x, step * centroid.y};
+    std::size_t pick = 0;
+    double nearest = kInfinity;
+    for (std::size_t i = 1; i < points.size(); ++i) {
+      if (boundary_[points[i]]) continue;
+      const double d = (uv[i].x - goal.x) * (uv[i].x - goal.x) + (uv[i].y - goal.y) * (uv[i].y - goal.y);
+      if (d < nearest) {
+        nearest = d;
+        pick = i;
+      }
+    }
+    if (pick == 0 || pick == tried) continue;
+    tried = pick;
+    const Vec2 c = uv[pick];
+    const std::uint32_t p = points[pick];
+    bool fan_ok = true;
+    for (std::uint32_t f : ring.faces) {
+      const Triangle& t = faces_[f];
+      if (!(cross2(chart(t[0], c), chart(t[1], c), chart(t[2], c)) > 1e-12)) fan_ok = false;
+    }
+    if (!fan_ok) continue;
+    if (!(star_quality(in_.positions[p]) > old_quality + 1e-9)) continue;
+    // Features stay: the old position must lie near the new star (a base
+    // vertex on a tip or a crease moved off it cuts the feature off the base,
+    // and piercing from the flat faces left misses it: measured on the
+    // dinosaur, one valence-3 tip moved by 0.6 of its ring's radius took the
+    // remesh from 73.6 to 63.1 dB).
+    double mean_radius = 0;
+    for (double r : radius) mean_radius += r / static_cast<double>(k);
+    double gap = kInfinity, old_gap = kInfinity;
+    for (std::uint32_t f : ring.faces) {
+      const Triangle& t = faces_[f];
+      const Vec3d q0 = t[0] == b ? in_.positions[p] : in_.positions[t[0]],
+                  q1 = t[1] == b ? in_.positions[p] : in_.positions[t[1]],
+                  q2 = t[2] == b ? in_.positions[p] : in_.positions[t[2]];
+      gap = std::min(gap, detail::point_triangle_squared_distance(origin_[b], q0, q1, q2));
+      const Vec3d o0 = t[0] == b ? origin_[b] : in_.positions[t[0]], o1 = t[1] == b ? origin_[b] : in_.positions[t[1]],
+                  o2 = t[2] == b ? origin_[b] : in_.positions[t[2]];
+      old_gap = std::min(old_gap, detail::point_triangle_squared_distance(in_.positions[p], o0, o1, o2));
+    }
+    if (!(std::sqrt(gap) <= kRelaxFeatureGap * mean_radius + kRelaxCurvature * std::sqrt(old_gap))) continue;
+    // Relocate every point but p (the new corner) into the new fan.
+    std::vector<BaseParam> located(points.size());
+    bool inside = true;
+    for (std::size_t i = 0; i < points.size() && inside; ++i) {
+      if (i == pick) continue;
+      double best = -kInfinity;
+      for (std::uint32_t f : ring.faces) {
+        const Triangle& t = faces_[f];
+        const Vec2 a = chart(t[0], c), bb = chart(t[1], c), cc = chart(t[2], c);
+        const double area = cross2(a, bb, cc);
+        std::array<double, 3> w = {cross2(uv[i], bb, cc) / area, cross2(a, uv[i], cc) / area,
+                                   cross2(a, bb, uv[i]) / area};
+        const double m = std::min({w[0], w[1], w[2]});
+        if (m > best) {
+          best = m;
+          located[i] = {f, w};
+        }
+      }
+      if (!(best > -1e-12)) inside = false;
+      auto& w = located[i].bary;
+      for (double& x : w) x = std::max(x, 0.0);
+      const double sum = w[0] + w[1] + w[2];
+      for (double& x : w) x /= sum;
+    }
+    if (!inside) continue;
+    // Commit: p takes b's place in the star's faces; b becomes a point.
+    for (std::uint32_t f : ring.faces) {
+      face_points_[f].clear();
+      for (auto& w : faces_[f])
+        if (w == b) w = p;
+    }
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (i == pick) continue;
+      params_[points[i]] = located[i];
+      face_points_[located[i].face].push_back(points[i]);
+    }
+    origin_[p] = origin_[b];
+    vfaces_[p] = std::move(vfaces_[b]);
+    vfaces_[b].clear();
+    alive_[p] = 1;
+    alive_[b] = 0;
+    return true;
+  }
+  return false;
+}
+
+void Simplifier::relax() {
+  const std::size_t nv = in_.positions.size();
+  origin_ = in_.positions;
+  std::vector<std::uint32_t> base;
+  for (int sweep = 0; sweep < options_.relax_sweeps; ++sweep) {
+    base.clear();
+    for (std::uint32_t b = 0; b < nv; ++b)
+      if (alive_[b] && !boundary_[b]) base.push_back(b);
+    std::size_t moves = 0;
+    for (std::uint32_t b : base)
+      if (relax_vertex(b)) ++moves;
+    relax_moves_ += moves;
+    if (moves == 0) break;
+  }
+}
+
 Status Simplifier::run(BaseDomain& out) {
   const std::size_t nv = in_.positions.size(), nf = in_.triangles.size();
   faces_ = in_.triangles;
@@ -427,6 +632,7 @@ Status Simplifier::run(BaseDomain& out) {
     }
     if (alive_count <= target) break;
   }
+  relax();
 
   // Compact the base mesh; parameters of the base vertices are corners.
   std::vector<std::uint32_t> vertex_index(nv, 0xffffffffu), face_index(nf, 0xffffffffu);
@@ -457,6 +663,7 @@ Status Simplifier::run(BaseDomain& out) {
     }
   }
   out.collapses = collapses_;
+  out.relax_moves = relax_moves_;
   return ok_status();
 }
 

@@ -15,6 +15,12 @@
 // change the topology (link condition), move the boundary, push a valence
 // out of [3, kMaxValence], flip or sliver a face in 3D, or fold the fan in
 // the flattened chart (so the parameterization stays bijective).
+//
+// Then the base vertices are relaxed for well-shaped base triangles: each
+// interior base vertex moves, in its flattened star, to the input vertex
+// nearest the centroid of its ring (so base vertices remain input vertices at
+// corners), when that raises the star's worst triangle quality and keeps
+// features (Guskov et al., "Normal Meshes" (2000), base domain relaxation).
 #pragma once
 
 #include <array>
@@ -36,6 +42,13 @@ struct BaseParam {
 struct SimplifyOptions {
   std::size_t target_vertices = 0;  // 0: automatic (about sqrt(V)/2, at least what the topology needs)
   int max_valence = 12;
+  // Sweeps of base relaxation after the collapses (0: none). Chosen before
+  // the feature guard had its curvature term (remesh PSNR, automatic base,
+  // against none): 1 / 2 / 4 sweeps fertility +0.20 / +0.35 / -0.95 dB,
+  // fandisk +1.54 / +1.56 / +1.56, dinosaur +0.37 / +0.40 / +0.37; each sweep
+  // only raises the local worst quality, and more of them drift on the
+  // small fertility. docs/RESULTS.md §3 has the table with the final rule.
+  int relax_sweeps = 2;
 };
 
 struct BaseDomain {
@@ -43,6 +56,7 @@ struct BaseDomain {
   std::vector<std::uint32_t> base_to_input;  // base vertex -> input vertex
   std::vector<BaseParam> params;             // per input vertex
   std::size_t collapses = 0;
+  std::size_t relax_moves = 0;  // base vertex moves made by the relaxation
 };
 
 // The input must be a clean oriented manifold (every vertex referenced, no

@@ -116,6 +116,59 @@ TEST(Simplify, ParameterizationIsValid) {
   }
 }
 
+// Relaxation (two sweeps) against none, on every family: the base keeps its
+// size, each base vertex is still an input vertex at a corner of its
+// parameter face, the worst base triangle is never worse (a move is kept only
+// if its star's worst triangle gets better), and the mean quality of the
+// worst tenth of the triangles rises by more than 0.02 on at least five of
+// the six (measured: +0.085 icosphere, +0.057 torus, +0.119 cylinder, +0.156
+// plane, +0.178 two-spheres, +0.085 molecule; without the feature guard's
+// curvature term the first three did not move).
+double base_quality(const TriangleMesh& m, std::size_t f) {
+  const Vec3d a = m.positions[m.triangles[f][0]], b = m.positions[m.triangles[f][1]], c = m.positions[m.triangles[f][2]];
+  const double s = squared_norm(b - a) + squared_norm(c - b) + squared_norm(a - c);
+  return 2.0 * std::sqrt(3.0) * norm(cross(b - a, c - a)) / s;
+}
+
+TEST(Simplify, RelaxationImprovesTheWorstBaseTriangles) {
+  std::size_t improved = 0;
+  for (const Shape& s : shapes()) {
+    SCOPED_TRACE(s.name);
+    SimplifyOptions none;
+    none.relax_sweeps = 0;
+    const BaseDomain before = simplify_to_base(s.mesh, none).value();
+    const BaseDomain after = simplify_to_base(s.mesh, {}).value();
+    ASSERT_EQ(after.base.positions.size(), before.base.positions.size());
+    ASSERT_EQ(after.base.triangles.size(), before.base.triangles.size());
+    for (std::size_t v = 0; v < after.base.positions.size(); ++v) {
+      const std::uint32_t in = after.base_to_input[v];
+      EXPECT_EQ(after.base.positions[v], s.mesh.positions[in]);
+      const BaseParam& p = after.params[in];
+      int corner = -1;
+      for (int k = 0; k < 3; ++k)
+        if (after.base.triangles[p.face][static_cast<std::size_t>(k)] == v) corner = k;
+      ASSERT_GE(corner, 0) << "base vertex " << v << " is not a corner of its parameter face";
+      EXPECT_EQ(p.bary[static_cast<std::size_t>(corner)], 1.0);
+    }
+    std::vector<double> qb, qa;
+    for (std::size_t f = 0; f < before.base.triangles.size(); ++f) qb.push_back(base_quality(before.base, f));
+    for (std::size_t f = 0; f < after.base.triangles.size(); ++f) qa.push_back(base_quality(after.base, f));
+    std::sort(qb.begin(), qb.end());
+    std::sort(qa.begin(), qa.end());
+    EXPECT_GE(qa.front(), qb.front() - 1e-12);
+    const std::size_t tenth = std::max<std::size_t>(1, qa.size() / 10);
+    double mb = 0, ma = 0;
+    for (std::size_t i = 0; i < tenth; ++i) {
+      mb += qb[i] / static_cast<double>(tenth);
+      ma += qa[i] / static_cast<double>(tenth);
+    }
+    std::printf("%s: worst base quality %.3f -> %.3f, mean of the worst tenth %.3f -> %.3f\n", s.name, qb.front(),
+                qa.front(), mb, ma);
+    if (ma > mb + 0.02) ++improved;
+  }
+  EXPECT_GE(improved, 5u);
+}
+
 // Pierced vertices lie on the input and have purely normal Butterfly details.
 TEST(NormalRemesh, PiercedVerticesAreOnTheSurfaceWithNormalDetails) {
   for (const char* name : {"icosphere", "torus", "cylinder"}) {
