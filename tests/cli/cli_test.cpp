@@ -197,18 +197,17 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   ASSERT_EQ(run_command(nmc_cmd("generate molecule -q --resolution 32 -o " + in)).exit_code, 0);
   nlohmann::json j = run_json("remesh -q --json --metric-samples 20000 " + in + " -o " + dir + "/m.nrm");
   ASSERT_FALSE(j.is_discarded());
-  for (const char* key : {"base_vertices", "levels", "vertices", "faces", "non_normal", "non_normal_fraction",
-                          "rms_rel", "max_rel", "psnr_db", "seconds"})
+  for (const char* key : {"base_vertices", "base_relaxed", "levels", "vertices", "faces", "non_normal",
+                          "non_normal_fraction", "rms_rel", "max_rel", "psnr_db", "seconds"})
     EXPECT_TRUE(j.contains(key)) << key;
   const int input_vertices = j["input_vertices"].get<int>();
   EXPECT_GE(j["vertices"].get<int>(), input_vertices * 7 / 10);  // about as many as the input
   EXPECT_LE(j["vertices"].get<int>(), input_vertices * 3 / 2);
-  EXPECT_GT(j["psnr_db"].get<double>(), 55.0);  // measured 63.3 dB at this size (59 before the sampled key)
-  // Measured 0.32 since the refinement follows the sampled error (0.20
-  // before): more of it goes where the sliver-rich iso-surface makes hits
-  // fall outside the one-unfolding chart. Above the remesher issue's 10 %:
-  // a known defect, bounded here against further regression.
-  EXPECT_LT(j["non_normal_fraction"].get<double>(), 0.36);
+  // Measured 68.49 dB and 8.9 % non-normal (base 23, relaxed; 2026-12-17).
+  // Before the sliver fix and the base relaxation this size measured 63.3 dB
+  // and 32 % non-normal.
+  EXPECT_GT(j["psnr_db"].get<double>(), 66.0);
+  EXPECT_LT(j["non_normal_fraction"].get<double>(), 0.12);
   nlohmann::json info = run_json("info --json " + dir + "/m.nrm");
   EXPECT_EQ(info["genus"].get<int>(), 1);
   EXPECT_EQ(info["vertices"].get<int>(), j["vertices"].get<int>());
