@@ -73,7 +73,10 @@ TEST(Simplify, SliverIsoSurfaceReachesItsTargetBase) {
   const auto short_edges = static_cast<std::size_t>(
       std::lower_bound(lengths.begin(), lengths.end(), median / 20) - lengths.begin());
   // Edges shorter than 1/20 of the median: 24 % before (357 of 1,485), 11 %
-  // now (the shortest is still 1/2000 of the median: not solved, see RESULTS §3).
+  // now (the shortest is still 1/2000 of the median: not solved, see RESULTS §3;
+  // the base relaxation leaves it at 48 of 426 face sides, median/2071).
+  std::printf("base %zu vertices; face sides shorter than median/20: %zu of %zu; shortest median/%.0f\n",
+              d->base.positions.size(), short_edges, lengths.size(), median / lengths.front());
   EXPECT_LT(short_edges, lengths.size() * 15 / 100) << short_edges << " of " << lengths.size() << " (face sides)";
 }
 
