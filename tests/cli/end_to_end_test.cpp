@@ -80,24 +80,30 @@ std::string molecule(const std::string& dir) {
   return path;
 }
 
+// The automatic base size of that molecule (23 of the candidates 14, 23, 35,
+// 56), forced where a test encodes it more than once: the same remesh (the
+// forced size still chooses between relaxed and not), for two remeshes
+// instead of five per encode.
+const std::string kMoleculeBase = " --base-vertices 23 ";
+
 std::string shared_mesh(const char* name) {
   const std::string path = test::shared_mesh_path(name);
   return !path.empty() && fs::exists(path) ? path : std::string();
 }
 
-// Measured (2026-12-16 evening, face-point metric, 50K samples): Butterfly 40.4 / 47.0 /
-// 53.8 dB, Loop 35.8 / 42.2 / 49.8 dB (before the chart-hole change of the remesher: 40.0 /
-// 47.0 / 54.1 and 36.1 / 42.5 / 49.0; low rates of this small molecule move by ~0.5 dB with
-// any change of its remesh).
+// Measured (2026-12-17, after the sliver fix and the base relaxation of the remesher;
+// face-point metric, 50K samples): Butterfly 52.6 / 58.6 / 62.9 dB, Loop 46.9 / 54.0 / 60.1
+// dB (2026-12-16 evening, before both: 40.4 / 47.0 / 53.8 and 35.8 / 42.2 / 49.8; low rates
+// of this small molecule move by ~0.5 dB with any change of its remesh).
 TEST(EndToEnd, MoleculeButterfly) {
-  check_rate_distortion(molecule(test::make_temp_dir()), "", {"butterfly", {37.5, 43.5, 48.0}});
+  check_rate_distortion(molecule(test::make_temp_dir()), "", {"butterfly", {49.5, 55.5, 59.5}});
 }
 TEST(EndToEnd, MoleculeLoop) {
-  check_rate_distortion(molecule(test::make_temp_dir()), "", {"loop", {35.5, 41.5, 46.5}});
+  check_rate_distortion(molecule(test::make_temp_dir()), "", {"loop", {43.5, 50.5, 56.5}});
 }
 
-// Measured (base 58, the automatic choice; 2026-12-16, face-point metric, re-measured in the
-// evening): Butterfly 54.1 / 60.0 / 65.5 dB, Loop 48.2 / 55.3 / 61.2 dB.
+// Measured (base 58; 2026-12-17, face-point metric): Butterfly 54.6 / 60.6 / 65.3 dB, Loop
+// 50.9 / 56.1 / 61.7 dB (2026-12-16: 54.1 / 60.0 / 65.5 and 48.2 / 55.3 / 61.2).
 TEST(EndToEnd, SharedMaxPlanckButterfly) {
   const std::string path = shared_mesh("max-planck-5k.off");
   if (path.empty()) GTEST_SKIP() << "../shared/data/meshes/max-planck-5k.off absent: shared-mesh test skipped";
@@ -117,8 +123,9 @@ TEST(EndToEnd, SharedMaxPlanckLoop) {
 TEST(EndToEnd, TheTailIsDroppedOnlyWhereItHurts) {
   std::string dir = test::make_temp_dir();
   const std::string input = molecule(dir);
-  nlohmann::json whole = run_json("encode -q --json --keep-tail" + kFlatness + input + " -o " + dir + "/whole.nmc");
-  nlohmann::json trimmed = run_json("encode -q --json" + kFlatness + input + " -o " + dir + "/trimmed.nmc");
+  nlohmann::json whole =
+      run_json("encode -q --json --keep-tail" + kFlatness + kMoleculeBase + input + " -o " + dir + "/whole.nmc");
+  nlohmann::json trimmed = run_json("encode -q --json" + kFlatness + kMoleculeBase + input + " -o " + dir + "/trimmed.nmc");
   ASSERT_FALSE(whole.is_discarded());
   ASSERT_FALSE(trimmed.is_discarded());
   EXPECT_LE(trimmed["bytes"].get<std::uint64_t>(), whole["bytes"].get<std::uint64_t>());
@@ -173,8 +180,8 @@ TEST(EndToEnd, TargetPsnrIsReachedWithinHalfADecibel) {
   const std::string input = molecule(dir);
   for (double target : {44.0, 48.0}) {
     const std::string out = dir + "/t.nmc";
-    nlohmann::json j = run_json("encode -q --json" + kFlatness + "--metric-samples 50000 --target-psnr " + std::to_string(target) +
-                                " " + input + " -o " + out);
+    nlohmann::json j = run_json("encode -q --json" + kFlatness + kMoleculeBase + "--metric-samples 50000 --target-psnr " +
+                                std::to_string(target) + " " + input + " -o " + out);
     ASSERT_FALSE(j.is_discarded());
     ASSERT_TRUE(j.contains("target"));
     ASSERT_EQ(run_command(nmc_cmd("decode -q" + kFlatness + out + " -o " + dir + "/t.ply")).exit_code, 0);
