@@ -47,6 +47,8 @@ struct RemeshStats {
   std::size_t non_normal = 0;
   std::size_t split_bowties = 0;  // non-manifold vertices split
   std::size_t folded_faces = 0;   // children left folded in the parameter domain
+  // Wall seconds: the chosen base's simplification, and the rest of the stage
+  // (refinement, and every other candidate remesh and its measurement).
   double seconds_simplify = 0, seconds_refine = 0;
 };
 

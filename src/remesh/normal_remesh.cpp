@@ -19,6 +19,7 @@
 #include <limits>
 #include <cstdio>
 #include <cstdlib>
+#include <future>
 #include <optional>
 #include <queue>
 #include <string>
@@ -921,48 +922,96 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
     // for the piercing (feline at 178 base vertices 80.30 -> 74.70 dB,
     // armadillo-43k 72.45 -> 70.08). A forced size (--base-vertices) gets the
     // same choice between the two.
+    //
+    // Candidates run two at a time (this machine class has two cores; each
+    // remesh is single-threaded, the selection metric uses every core): the
+    // second of a pair is computed speculatively and quietly, and the
+    // candidates are then judged one by one in order, exactly as if they had
+    // run one after the other (same result, same bytes).
+    const auto start = std::chrono::steady_clock::now();
     const double root = std::sqrt(static_cast<double>(clean.mesh.positions.size()));
-    std::optional<RemeshResult> best;
-    double best_rms = std::numeric_limits<double>::infinity();
-    std::size_t best_target = 0;
-    std::size_t reached = 0;  // the base size of the last candidate
-    auto consider = [&](std::size_t target, bool relax) -> Status {
-      NMC_ASSIGN_OR_RETURN(RemeshResult candidate, remesh_with_base(input, clean, options, target, relax));
-      reached = candidate.stats.base_vertices;
+    struct Candidate {
+      RemeshResult result;
+      double rms = 0, psnr_db = 0;
+    };
+    auto evaluate = [&](std::size_t target, bool relax, bool quiet) -> Result<Candidate> {
+      RemeshOptions own = options;
+      own.quiet = quiet;
+      NMC_ASSIGN_OR_RETURN(RemeshResult remeshed, remesh_with_base(input, clean, own, target, relax));
       MetricOptions metric;
       metric.samples = kSelectionSamples;
       NMC_ASSIGN_OR_RETURN(ErrorReport error,
-                           measure_error(input, candidate.surface->mesh.extract(candidate.surface->positions), metric));
+                           measure_error(input, remeshed.surface->mesh.extract(remeshed.surface->positions), metric));
+      return Candidate{std::move(remeshed), error.rms, error.psnr_db()};
+    };
+    std::optional<RemeshResult> best;
+    double best_rms = std::numeric_limits<double>::infinity();
+    std::size_t best_target = 0;
+    auto judge = [&](std::size_t target, bool relax, Candidate& c) {
       if (!options.quiet)
-        std::fprintf(stderr, "nmc: remesh: base %zu%s: %.2f dB\n", candidate.stats.base_vertices,
-                     relax ? "" : " (not relaxed)", error.psnr_db());
-      const double seconds = candidate.stats.seconds_simplify + candidate.stats.seconds_refine;
-      const double spent = best ? best->stats.seconds_simplify + best->stats.seconds_refine : 0.0;
-      if (error.rms < best_rms) {
-        best_rms = error.rms;
-        best = std::move(candidate);
+        std::fprintf(stderr, "nmc: remesh: base %zu%s: %.2f dB\n", c.result.stats.base_vertices,
+                     relax ? "" : " (not relaxed)", c.psnr_db);
+      if (!best || c.rms < best_rms) {
+        best_rms = c.rms;
+        best = std::move(c.result);
         best_target = target;
-        // Report the time of every candidate: it was all spent.
-        best->stats.seconds_refine += spent;
-      } else {
-        best->stats.seconds_refine += seconds;
       }
+    };
+    // A relaxed candidate and, beside it, the same size unrelaxed (used only
+    // if the relaxation moved a vertex and the relaxed one is chosen).
+    auto relaxed_and_not = [&](std::size_t target) -> Status {
+      std::future<Result<Candidate>> plain =
+          std::async(std::launch::async, [&, target] { return evaluate(target, false, true); });
+      Result<Candidate> relaxed = evaluate(target, true, options.quiet);
+      Result<Candidate> unrelaxed = plain.get();
+      if (!relaxed.ok()) return relaxed.status();
+      judge(target, true, *relaxed);
+      if (!best->stats.base_relaxed) return ok_status();  // no move: the same remesh
+      if (!unrelaxed.ok()) return unrelaxed.status();
+      judge(target, false, *unrelaxed);
       return ok_status();
     };
     if (options.base_vertices != 0) {
-      NMC_RETURN_IF_ERROR(consider(options.base_vertices, true));
+      NMC_RETURN_IF_ERROR(relaxed_and_not(options.base_vertices));
     } else {
       // The simplifier stops early where topology or shape forbid further
-      // collapses; a target at or below a base size already reached would
-      // give the same remesh again (the simplifier is deterministic), so
-      // skip it.
+      // collapses; a target at or below the base size the previous
+      // candidate reached would give the same remesh again (the simplifier
+      // is deterministic), so it is skipped (the speculative one discarded).
+      std::vector<std::size_t> targets;
       for (double factor : kBaseSizeFactors) {
         const auto target = std::max<std::size_t>(4, static_cast<std::size_t>(factor * root));
-        if (target <= reached) continue;
-        NMC_RETURN_IF_ERROR(consider(target, true));
+        if (targets.empty() || target > targets.back()) targets.push_back(target);
+      }
+      std::size_t reached = 0;  // the base size of the last candidate judged
+      for (std::size_t i = 0; i < targets.size(); i += 2) {
+        std::future<Result<Candidate>> next;
+        if (i + 1 < targets.size())
+          next = std::async(std::launch::async, [&, i] { return evaluate(targets[i + 1], true, true); });
+        if (targets[i] > reached) {
+          Result<Candidate> c = evaluate(targets[i], true, options.quiet);
+          if (!c.ok()) {
+            if (next.valid()) next.wait();
+            return c.status();
+          }
+          reached = c->result.stats.base_vertices;
+          judge(targets[i], true, *c);
+        }
+        if (!next.valid()) continue;
+        Result<Candidate> c = next.get();
+        if (targets[i + 1] <= reached) continue;
+        if (!c.ok()) return c.status();
+        reached = c->result.stats.base_vertices;
+        judge(targets[i + 1], true, *c);
+      }
+      if (best->stats.base_relaxed) {
+        Result<Candidate> c = evaluate(best_target, false, options.quiet);
+        if (!c.ok()) return c.status();
+        judge(best_target, false, *c);
       }
     }
-    if (best->stats.base_relaxed) NMC_RETURN_IF_ERROR(consider(best_target, false));
+    // The stage's wall time, every candidate included.
+    best->stats.seconds_refine = elapsed(start) - best->stats.seconds_simplify;
     return std::move(*best);
   } catch (const std::bad_alloc&) {
     return resource_limit("remesh: out of memory");
