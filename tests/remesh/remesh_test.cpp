@@ -172,6 +172,31 @@ TEST(Simplify, RelaxationImprovesTheWorstBaseTriangles) {
   EXPECT_GE(improved, 5u);
 }
 
+// The automatic remesh (candidate sizes run two at a time, the second one
+// speculatively) is deterministic, and equals the remesh forced to the size
+// it chose: the same vertices bit for bit, the same non-normal flags.
+TEST(NormalRemesh, AutomaticChoiceIsDeterministicAndMatchesItsForcedSize) {
+  TriangleMesh input;
+  for (Shape& s : shapes())
+    if (std::string(s.name) == "molecule") input = s.mesh;
+  Result<RemeshResult> a = normal_remesh(input), b = normal_remesh(input);
+  ASSERT_TRUE(a.ok()) << a.status().message();
+  ASSERT_TRUE(b.ok()) << b.status().message();
+  RemeshOptions forced;
+  forced.base_vertices = a->stats.base_vertices;
+  Result<RemeshResult> c = normal_remesh(input, forced);
+  ASSERT_TRUE(c.ok()) << c.status().message();
+  for (const RemeshResult* other : {&*b, &*c}) {
+    ASSERT_EQ(other->surface->positions.size(), a->surface->positions.size());
+    EXPECT_EQ(other->stats.base_relaxed, a->stats.base_relaxed);
+    std::size_t differ = 0;
+    for (std::size_t v = 0; v < a->surface->positions.size(); ++v)
+      if (!(other->surface->positions[v] == a->surface->positions[v]) || other->non_normal[v] != a->non_normal[v])
+        ++differ;
+    EXPECT_EQ(differ, 0u);
+  }
+}
+
 // Pierced vertices lie on the input and have purely normal Butterfly details.
 TEST(NormalRemesh, PiercedVerticesAreOnTheSurfaceWithNormalDetails) {
   for (const char* name : {"icosphere", "torus", "cylinder"}) {
