@@ -57,6 +57,64 @@ double quality(Vec3d a, Vec3d b, Vec3d c) {
   return s > 0 ? 2.0 * std::sqrt(3.0) * area2 / s : 0.0;
 }
 
+// Conformal flattening (z^a) of the ring around a vertex at `centre`: ring
+// vertex i goes to mu[i], its radius raised to the power a and its angle
+// (summed over the `faces` corners) scaled by a = 2π/θ_total (π/θ_total when
+// the ring is open), scaled so that ring vertex `unit` lies at distance 1.
+// False for a degenerate corner or radius.
+bool flatten_ring(const std::vector<Vec3d>& positions, Vec3d centre, const std::vector<std::uint32_t>& ring,
+                  std::size_t faces, bool closed, std::size_t unit, std::vector<Vec2>& mu) {
+  const std::size_t k = ring.size();
+  std::vector<double> angle(k, 0.0), radius(k);
+  double total = 0;
+  for (std::size_t i = 0; i < k; ++i) radius[i] = norm(positions[ring[i]] - centre);
+  for (std::size_t i = 0; i < faces; ++i) {
+    Vec3d e0 = positions[ring[i]] - centre, e1 = positions[ring[(i + 1) % k]] - centre;
+    double a = std::atan2(norm(cross(e0, e1)), dot(e0, e1));
+    if (!(a > 1e-12)) return false;  // degenerate corner
+    if (i + 1 < k) angle[i + 1] = angle[i] + a;
+    total += a;
+  }
+  for (double r : radius)
+    if (!(r > 0)) return false;
+  const double power = (closed ? 2.0 * std::numbers::pi : std::numbers::pi) / total;
+  mu.resize(k);
+  for (std::size_t i = 0; i < k; ++i) {
+    double r = std::pow(radius[i] / radius[unit], power);
+    mu[i] = {r * std::cos(power * angle[i]), r * std::sin(power * angle[i])};
+  }
+  return true;
+}
+
+// A face of a flattened fan: its id and its corners in the chart.
+struct FanFace {
+  std::uint32_t face;
+  Vec2 a, b, c;
+};
+
+// The fan face that contains q best (largest smallest barycentric
+// coordinate), with q's barycentric coordinates clamped to >= 0 and summing
+// to 1. False when q lies outside the fan beyond round-off: the caller then
+// refuses its operation, so no clamping can flip a triangle.
+bool locate_in_fan(Vec2 q, const std::vector<FanFace>& fan, BaseParam& out) {
+  double best = -kInfinity;
+  for (const FanFace& g : fan) {
+    const double area = cross2(g.a, g.b, g.c);
+    std::array<double, 3> w = {cross2(q, g.b, g.c) / area, cross2(g.a, q, g.c) / area, cross2(g.a, g.b, q) / area};
+    double worst = std::min({w[0], w[1], w[2]});
+    if (worst > best) {
+      best = worst;
+      out = {g.face, w};
+    }
+  }
+  if (!(best > -1e-12)) return false;
+  auto& w = out.bary;
+  for (double& x : w) x = std::max(x, 0.0);
+  double s = w[0] + w[1] + w[2];
+  for (double& x : w) x /= s;
+  return true;
+}
+
 // Refuse faces of lower quality (4√3·area / Σ edge²). The base triangles'
 // shape is the parameterization's: a thin base face stretches its region,
 // and the remesh over it is poor. Measured (remesh PSNR, 1.4x budget,
@@ -206,27 +264,9 @@ bool Simplifier::try_collapse(std::uint32_t v, std::uint32_t u, const Ring& ring
   if (valence(u) + valence(v) - (ring.closed ? 4 : 3) > static_cast<std::size_t>(options_.max_valence)) return false;
   if (ring.closed && k < 4) return false;  // would leave a doubled triangle
 
-  // Conformal flattening of v's ring (z^a).
-  const Vec3d pv = in_.positions[v];
-  const std::size_t nf = ring.faces.size();
-  std::vector<double> angle(k, 0.0), radius(k);
-  double total = 0;
-  for (std::size_t i = 0; i < k; ++i) radius[i] = norm(in_.positions[ring.vertices[i]] - pv);
-  for (std::size_t i = 0; i < nf; ++i) {
-    Vec3d e0 = in_.positions[ring.vertices[i]] - pv, e1 = in_.positions[ring.vertices[(i + 1) % k]] - pv;
-    double a = std::atan2(norm(cross(e0, e1)), dot(e0, e1));
-    if (!(a > 1e-12)) return false;  // degenerate corner
-    if (i + 1 < k) angle[i + 1] = angle[i] + a;
-    total += a;
-  }
-  for (double r : radius)
-    if (!(r > 0)) return false;
-  const double power = (ring.closed ? 2.0 * std::numbers::pi : std::numbers::pi) / total;
-  std::vector<Vec2> mu(k);
-  for (std::size_t i = 0; i < k; ++i) {
-    double r = std::pow(radius[i] / radius[m], power);  // scale-free: u at distance 1
-    mu[i] = {r * std::cos(power * angle[i]), r * std::sin(power * angle[i])};
-  }
+  // Conformal flattening of v's ring (z^a), scale-free: u at distance 1.
+  std::vector<Vec2> mu;
+  if (!flatten_ring(in_.positions, in_.positions[v], ring.vertices, ring.faces.size(), ring.closed, m, mu)) return false;
   auto chart = [&](std::uint32_t w) -> Vec2 {
     if (w == v) return {0, 0};
     for (std::size_t i = 0; i < k; ++i)
@@ -282,28 +322,11 @@ bool Simplifier::try_collapse(std::uint32_t v, std::uint32_t u, const Ring& ring
       moved.push_back({p, {b[0] * c0.x + b[1] * c1.x + b[2] * c2.x, b[0] * c0.y + b[1] * c1.y + b[2] * c2.y}});
     }
   }
+  std::vector<FanFace> fan;
+  for (const NewFace& nf_ : new_faces) fan.push_back({nf_.f, chart(nf_.t[0]), chart(nf_.t[1]), chart(nf_.t[2])});
   std::vector<BaseParam> located(moved.size());
-  for (std::size_t i = 0; i < moved.size(); ++i) {
-    double best = -kInfinity;
-    for (const NewFace& nf_ : new_faces) {
-      Vec2 a = chart(nf_.t[0]), b = chart(nf_.t[1]), c = chart(nf_.t[2]);
-      const double area = cross2(a, b, c);
-      std::array<double, 3> w = {cross2(moved[i].p, b, c) / area, cross2(a, moved[i].p, c) / area,
-                                 cross2(a, b, moved[i].p) / area};
-      double worst = std::min({w[0], w[1], w[2]});
-      if (worst > best) {
-        best = worst;
-        located[i] = {nf_.f, w};
-      }
-    }
-    // Outside the fan (beyond round-off): refusing the collapse keeps every
-    // relocated point inside, with no clamping that could flip a triangle.
-    if (!(best > -1e-12)) return false;
-    auto& w = located[i].bary;
-    for (double& x : w) x = std::max(x, 0.0);
-    double s = w[0] + w[1] + w[2];
-    for (double& x : w) x /= s;
-  }
+  for (std::size_t i = 0; i < moved.size(); ++i)
+    if (!locate_in_fan(moved[i].p, fan, located[i])) return false;
 
   // Commit.
   for (std::uint32_t f : ring.faces) {
@@ -380,27 +403,14 @@ bool Simplifier::relax_vertex(std::uint32_t b) {
   if (!ring_of(b, ring) || !ring.closed) return false;
   const std::size_t k = ring.vertices.size();
   const Vec3d pb = in_.positions[b];
-  std::vector<double> angle(k, 0.0), radius(k);
-  double total = 0;
-  for (std::size_t i = 0; i < k; ++i) {
-    radius[i] = norm(in_.positions[ring.vertices[i]] - pb);
-    if (!(radius[i] > 0)) return false;
-  }
-  for (std::size_t i = 0; i < k; ++i) {
-    Vec3d e0 = in_.positions[ring.vertices[i]] - pb, e1 = in_.positions[ring.vertices[(i + 1) % k]] - pb;
-    double a = std::atan2(norm(cross(e0, e1)), dot(e0, e1));
-    if (!(a > 1e-12)) return false;
-    if (i + 1 < k) angle[i + 1] = angle[i] + a;
-    total += a;
-  }
-  const double power = 2.0 * std::numbers::pi / total;
-  std::vector<Vec2> mu(k);
+  std::vector<Vec2> mu;
+  if (!flatten_ring(in_.positions, pb, ring.vertices, k, true, 0, mu)) return false;
   Vec2 centroid;
+  double mean_radius = 0;
   for (std::size_t i = 0; i < k; ++i) {
-    double r = std::pow(radius[i] / radius[0], power);
-    mu[i] = {r * std::cos(power * angle[i]), r * std::sin(power * angle[i])};
     centroid.x += mu[i].x / static_cast<double>(k);
     centroid.y += mu[i].y / static_cast<double>(k);
+    mean_radius += norm(in_.positions[ring.vertices[i]] - pb) / static_cast<double>(k);
   }
   // b's corner at `centre`, the ring at mu.
   auto chart = [&](std::uint32_t w, Vec2 centre) -> Vec2 {
@@ -408,6 +418,10 @@ bool Simplifier::relax_vertex(std::uint32_t b) {
     for (std::size_t i = 0; i < k; ++i)
       if (ring.vertices[i] == w) return mu[i];
     return {kNaN, kNaN};
+  };
+  // Corner j of face t in 3D with b at `centre`.
+  auto corner = [&](const Triangle& t, int j, Vec3d centre) {
+    return t[static_cast<std::size_t>(j)] == b ? centre : in_.positions[t[static_cast<std::size_t>(j)]];
   };
   // The star's points in the current chart: b's own input vertex at the
   // origin and the points parameterized in its faces.
@@ -433,8 +447,7 @@ bool Simplifier::relax_vertex(std::uint32_t b) {
     double worst = kInfinity;
     for (std::size_t i = 0; i < ring.faces.size(); ++i) {
       const Triangle& t = faces_[ring.faces[i]];
-      const Vec3d p0 = t[0] == b ? centre : in_.positions[t[0]], p1 = t[1] == b ? centre : in_.positions[t[1]],
-                  p2 = t[2] == b ? centre : in_.positions[t[2]];
+      const Vec3d p0 = corner(t, 0, centre), p1 = corner(t, 1, centre), p2 = corner(t, 2, centre);
       worst = std::min(worst, quality(p0, p1, p2));
       const Vec3d n = cross(p1 - p0, p2 - p0);
       if (!(dot(n, old_normals[i]) >= kMinNormalDot * norm(n) * norm(old_normals[i]))) return -1.0;
@@ -443,6 +456,7 @@ bool Simplifier::relax_vertex(std::uint32_t b) {
   };
   const double old_quality = star_quality(pb);
   std::size_t tried = 0;  // the candidate of the previous step (0: b itself)
+  std::vector<FanFace> fan;
   for (double step : {1.0, 0.5}) {
     const Vec2 goal = {step * centroid.x, step * centroid.y};
     std::size_t pick = 0;
@@ -459,10 +473,12 @@ bool Simplifier::relax_vertex(std::uint32_t b) {
     tried = pick;
     const Vec2 c = uv[pick];
     const std::uint32_t p = points[pick];
+    fan.clear();
     bool fan_ok = true;
     for (std::uint32_t f : ring.faces) {
       const Triangle& t = faces_[f];
-      if (!(cross2(chart(t[0], c), chart(t[1], c), chart(t[2], c)) > 1e-12)) fan_ok = false;
+      fan.push_back({f, chart(t[0], c), chart(t[1], c), chart(t[2], c)});
+      if (!(cross2(fan.back().a, fan.back().b, fan.back().c) > 1e-12)) fan_ok = false;
     }
     if (!fan_ok) continue;
     if (!(star_quality(in_.positions[p]) > old_quality + 1e-9)) continue;
@@ -471,44 +487,20 @@ bool Simplifier::relax_vertex(std::uint32_t b) {
     // and piercing from the flat faces left misses it: measured on the
     // dinosaur, one valence-3 tip moved by 0.6 of its ring's radius took the
     // remesh from 73.6 to 63.1 dB).
-    double mean_radius = 0;
-    for (double r : radius) mean_radius += r / static_cast<double>(k);
     double gap = kInfinity, old_gap = kInfinity;
     for (std::uint32_t f : ring.faces) {
       const Triangle& t = faces_[f];
-      const Vec3d q0 = t[0] == b ? in_.positions[p] : in_.positions[t[0]],
-                  q1 = t[1] == b ? in_.positions[p] : in_.positions[t[1]],
-                  q2 = t[2] == b ? in_.positions[p] : in_.positions[t[2]];
-      gap = std::min(gap, detail::point_triangle_squared_distance(origin_[b], q0, q1, q2));
-      const Vec3d o0 = t[0] == b ? origin_[b] : in_.positions[t[0]], o1 = t[1] == b ? origin_[b] : in_.positions[t[1]],
-                  o2 = t[2] == b ? origin_[b] : in_.positions[t[2]];
-      old_gap = std::min(old_gap, detail::point_triangle_squared_distance(in_.positions[p], o0, o1, o2));
+      const Vec3d np = in_.positions[p], op = origin_[b];
+      gap = std::min(gap, detail::point_triangle_squared_distance(op, corner(t, 0, np), corner(t, 1, np), corner(t, 2, np)));
+      old_gap = std::min(old_gap,
+                         detail::point_triangle_squared_distance(np, corner(t, 0, op), corner(t, 1, op), corner(t, 2, op)));
     }
     if (!(std::sqrt(gap) <= kRelaxFeatureGap * mean_radius + kRelaxCurvature * std::sqrt(old_gap))) continue;
     // Relocate every point but p (the new corner) into the new fan.
     std::vector<BaseParam> located(points.size());
     bool inside = true;
-    for (std::size_t i = 0; i < points.size() && inside; ++i) {
-      if (i == pick) continue;
-      double best = -kInfinity;
-      for (std::uint32_t f : ring.faces) {
-        const Triangle& t = faces_[f];
-        const Vec2 a = chart(t[0], c), bb = chart(t[1], c), cc = chart(t[2], c);
-        const double area = cross2(a, bb, cc);
-        std::array<double, 3> w = {cross2(uv[i], bb, cc) / area, cross2(a, uv[i], cc) / area,
-                                   cross2(a, bb, uv[i]) / area};
-        const double m = std::min({w[0], w[1], w[2]});
-        if (m > best) {
-          best = m;
-          located[i] = {f, w};
-        }
-      }
-      if (!(best > -1e-12)) inside = false;
-      auto& w = located[i].bary;
-      for (double& x : w) x = std::max(x, 0.0);
-      const double sum = w[0] + w[1] + w[2];
-      for (double& x : w) x /= sum;
-    }
+    for (std::size_t i = 0; i < points.size() && inside; ++i)
+      if (i != pick) inside = locate_in_fan(uv[i], fan, located[i]);
     if (!inside) continue;
     // Commit: p takes b's place in the star's faces; b becomes a point.
     for (std::uint32_t f : ring.faces) {
