@@ -20,6 +20,9 @@ foreach(module core io mesh metric wavelet remesh coding cli)
     add_executable(${module}_test ${sources})
     target_link_libraries(${module}_test PRIVATE nmc_test_support GTest::gtest_main)
     nmc_set_warnings(${module}_test)
+    # Unity build: GoogleTest (and, for the CLI tests, nlohmann/json's
+    # parser) is compiled once per test executable, not once per file.
+    set_target_properties(${module}_test PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
     if(module STREQUAL "cli")
       add_dependencies(${module}_test nmc_cli)
     endif()

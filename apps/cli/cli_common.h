@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <string>
 
 #include "nmc/status.h"
@@ -33,6 +34,9 @@ struct Progress {
   bool quiet = false;
   void stage(const std::string& message) const;
 };
+
+// Wall seconds since `start` (the per-stage "seconds" of --json reports).
+double seconds_since(std::chrono::steady_clock::time_point start);
 
 // Prints a JSON document on stdout (indented, newline-terminated). Non-finite
 // numbers are not valid JSON: callers store them as null or strings.

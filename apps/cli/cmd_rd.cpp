@@ -87,10 +87,6 @@ struct RdRun {
   }
 };
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
 // A double with `digits` decimals (fixed) or significant digits (general).
 std::string fixed(double value, int digits) {
   char buffer[64];

@@ -18,10 +18,6 @@ namespace nmc {
 namespace {
 namespace fs = std::filesystem;
 
-std::span<const std::uint8_t> as_bytes(const std::string& s) {
-  return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()};
-}
-
 // Coordinates that stress shortest round-trip printing: non-terminating
 // binary fractions, extremes, a subnormal, a negative zero.
 TriangleMesh tricky_mesh() {
@@ -71,7 +67,7 @@ TEST(MeshIo, SerializeParseRoundTripIsBitExactForEveryFormat) {
     options.ascii = c.ascii;
     const Result<std::string> bytes = serialize_mesh(mesh, c.format, options);
     ASSERT_TRUE(bytes.ok()) << bytes.status().message();
-    const Result<TriangleMesh> back = parse_mesh(as_bytes(*bytes), c.format);
+    const Result<TriangleMesh> back = parse_mesh(test::as_bytes(*bytes), c.format);
     ASSERT_TRUE(back.ok()) << c.extension << (c.ascii ? " ascii" : "") << ": " << back.status().message();
     SCOPED_TRACE(std::string(c.extension) + (c.ascii ? " ascii" : ""));
     expect_bit_exact(mesh, *back);
@@ -239,7 +235,7 @@ TEST(MeshIo, WriteFileAtomicWritesExactBytes) {
   const std::string path = dir + "/blob.bin";
   std::string payload;
   for (int i = 0; i < 100000; ++i) payload += static_cast<char>(i * 31);
-  ASSERT_TRUE(write_file_atomic(path, as_bytes(payload)).ok());
+  ASSERT_TRUE(write_file_atomic(path, test::as_bytes(payload)).ok());
   const auto bytes = test::read_file_bytes(path);
   EXPECT_EQ(std::string(bytes.begin(), bytes.end()), payload);
   ASSERT_TRUE(write_file_atomic(path, {}).ok());

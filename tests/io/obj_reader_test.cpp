@@ -16,13 +16,6 @@ Result<TriangleMesh> parse_obj(const std::string& s) {
   return parse_mesh({reinterpret_cast<const std::uint8_t*>(s.data()), s.size()}, MeshFormat::Obj);
 }
 
-void expect_error(const Result<TriangleMesh>& result, StatusCode code, const std::string& substring) {
-  ASSERT_FALSE(result.ok()) << "expected an error containing '" << substring << "'";
-  EXPECT_EQ(result.status().code(), code) << result.status().message();
-  EXPECT_NE(result.status().message().find(substring), std::string::npos)
-      << "message '" << result.status().message() << "' lacks '" << substring << "'";
-}
-
 TEST(ObjReader, SlashesNegativeIndicesAndQuads) {
   const Result<TriangleMesh> mesh = read_mesh(test::test_data_dir() + "/io/square.obj");
   ASSERT_TRUE(mesh.ok()) << mesh.status().message();
@@ -64,29 +57,29 @@ TEST(ObjReader, PentagonFanAndForwardReferences) {
 
 TEST(ObjReader, Errors) {
   const std::string three = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
-  expect_error(parse_obj(""), StatusCode::ParseError, "empty");
-  expect_error(parse_obj("# only a comment\n\n"), StatusCode::ParseError, "obj: no vertex ('v') records");
-  expect_error(parse_obj(three + "f 0 1 2\n"), StatusCode::ParseError,
+  test::expect_error(parse_obj(""), StatusCode::ParseError, "empty");
+  test::expect_error(parse_obj("# only a comment\n\n"), StatusCode::ParseError, "obj: no vertex ('v') records");
+  test::expect_error(parse_obj(three + "f 0 1 2\n"), StatusCode::ParseError,
                "obj: line 4: vertex index 0 is invalid (OBJ indices start at 1)");
-  expect_error(parse_obj(three + "f 1 2 3\nf 1 2 4\nf 1 2 3\n"), StatusCode::ParseError,
+  test::expect_error(parse_obj(three + "f 1 2 3\nf 1 2 4\nf 1 2 3\n"), StatusCode::ParseError,
                "obj: line 5: vertex index 4 out of range [1, 3]");
-  expect_error(parse_obj(three + "f -1 -2 -4\n"), StatusCode::ParseError,
+  test::expect_error(parse_obj(three + "f -1 -2 -4\n"), StatusCode::ParseError,
                "obj: line 4: relative vertex index -4 out of range (3 vertices defined so far)");
-  expect_error(parse_obj(three + "f 1 2 99999999999999999999\n"), StatusCode::ParseError,
+  test::expect_error(parse_obj(three + "f 1 2 99999999999999999999\n"), StatusCode::ParseError,
                "obj: line 4: vertex index 99999999999999999999 out of range");
-  expect_error(parse_obj(three + "f 1 2\n"), StatusCode::ParseError, "obj: line 4: face with 2 corners");
-  expect_error(parse_obj(three + "f\n"), StatusCode::ParseError, "obj: line 4: face with 0 corners");
-  expect_error(parse_obj(three + "f 1/1/1/1 2 3\n"), StatusCode::ParseError,
+  test::expect_error(parse_obj(three + "f 1 2\n"), StatusCode::ParseError, "obj: line 4: face with 2 corners");
+  test::expect_error(parse_obj(three + "f\n"), StatusCode::ParseError, "obj: line 4: face with 0 corners");
+  test::expect_error(parse_obj(three + "f 1/1/1/1 2 3\n"), StatusCode::ParseError,
                "obj: line 4: invalid face corner '1/1/1/1'");
-  expect_error(parse_obj(three + "f 1/x 2 3\n"), StatusCode::ParseError, "obj: line 4: invalid face corner '1/x'");
-  expect_error(parse_obj(three + "f a 2 3\n"), StatusCode::ParseError, "obj: line 4: invalid face corner 'a'");
-  expect_error(parse_obj("v 0 0 nan\n"), StatusCode::ParseError, "obj: line 1: non-finite vertex coordinate");
-  expect_error(parse_obj("v 0 0 0\nv inf 0 0\n"), StatusCode::ParseError, "obj: line 2: non-finite");
-  expect_error(parse_obj("v 0 0\n"), StatusCode::ParseError, "obj: line 1: 'v' record with 2 values");
-  expect_error(parse_obj("v 0 0 0 1 2 3 4 5\n"), StatusCode::ParseError, "obj: line 1: too many values");
-  expect_error(parse_obj("v 0 0 0x1\n"), StatusCode::ParseError, "obj: line 1: invalid coordinate '0x1'");
-  expect_error(parse_obj("v 1e400 0 0\n"), StatusCode::ParseError, "obj: line 1: coordinate '1e400' out of range");
-  expect_error(parse_obj(three + "\x01\x02\x03 garbage\n"), StatusCode::ParseError,
+  test::expect_error(parse_obj(three + "f 1/x 2 3\n"), StatusCode::ParseError, "obj: line 4: invalid face corner '1/x'");
+  test::expect_error(parse_obj(three + "f a 2 3\n"), StatusCode::ParseError, "obj: line 4: invalid face corner 'a'");
+  test::expect_error(parse_obj("v 0 0 nan\n"), StatusCode::ParseError, "obj: line 1: non-finite vertex coordinate");
+  test::expect_error(parse_obj("v 0 0 0\nv inf 0 0\n"), StatusCode::ParseError, "obj: line 2: non-finite");
+  test::expect_error(parse_obj("v 0 0\n"), StatusCode::ParseError, "obj: line 1: 'v' record with 2 values");
+  test::expect_error(parse_obj("v 0 0 0 1 2 3 4 5\n"), StatusCode::ParseError, "obj: line 1: too many values");
+  test::expect_error(parse_obj("v 0 0 0x1\n"), StatusCode::ParseError, "obj: line 1: invalid coordinate '0x1'");
+  test::expect_error(parse_obj("v 1e400 0 0\n"), StatusCode::ParseError, "obj: line 1: coordinate '1e400' out of range");
+  test::expect_error(parse_obj(three + "\x01\x02\x03 garbage\n"), StatusCode::ParseError,
                "obj: line 4: unexpected record '\\x01\\x02\\x03'");
 }
 

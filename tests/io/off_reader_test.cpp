@@ -17,13 +17,6 @@ Result<TriangleMesh> parse_off(const std::string& s) {
   return parse_mesh({reinterpret_cast<const std::uint8_t*>(s.data()), s.size()}, MeshFormat::Off);
 }
 
-void expect_error(const Result<TriangleMesh>& result, StatusCode code, const std::string& substring) {
-  ASSERT_FALSE(result.ok()) << "expected an error containing '" << substring << "'";
-  EXPECT_EQ(result.status().code(), code) << result.status().message();
-  EXPECT_NE(result.status().message().find(substring), std::string::npos)
-      << "message '" << result.status().message() << "' lacks '" << substring << "'";
-}
-
 const std::string kTriangle = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
 
 TEST(OffReader, CommentsPolygonsAndColours) {
@@ -57,40 +50,40 @@ TEST(OffReader, EmptyMeshIsValid) {
 }
 
 TEST(OffReader, Errors) {
-  expect_error(parse_off(""), StatusCode::ParseError, "empty");
-  expect_error(parse_off("# nothing\n\n"), StatusCode::ParseError, "off: empty file");
-  expect_error(parse_off("PLY\n3 1 0\n"), StatusCode::ParseError, "off: line 1: missing 'OFF' header");
-  expect_error(parse_off("COFF\n3 1 0\n"), StatusCode::UnsupportedFormat, "off: line 1: unsupported OFF variant 'COFF'");
-  expect_error(parse_off("OFF\n"), StatusCode::ParseError, "missing counts");
-  expect_error(parse_off("OFF\n3\n"), StatusCode::ParseError, "off: line 2: missing counts");
-  expect_error(parse_off("OFF\n3 1 0 7\n"), StatusCode::ParseError, "off: line 2: unexpected value '7'");
-  expect_error(parse_off("OFF\n-3 1 0\n"), StatusCode::ParseError, "off: line 2: invalid count '-3'");
-  expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n"), StatusCode::ParseError, "off: line 2: counts 3 vertices");
-  expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n# a comment long enough for the size check\n"),
+  test::expect_error(parse_off(""), StatusCode::ParseError, "empty");
+  test::expect_error(parse_off("# nothing\n\n"), StatusCode::ParseError, "off: empty file");
+  test::expect_error(parse_off("PLY\n3 1 0\n"), StatusCode::ParseError, "off: line 1: missing 'OFF' header");
+  test::expect_error(parse_off("COFF\n3 1 0\n"), StatusCode::UnsupportedFormat, "off: line 1: unsupported OFF variant 'COFF'");
+  test::expect_error(parse_off("OFF\n"), StatusCode::ParseError, "missing counts");
+  test::expect_error(parse_off("OFF\n3\n"), StatusCode::ParseError, "off: line 2: missing counts");
+  test::expect_error(parse_off("OFF\n3 1 0 7\n"), StatusCode::ParseError, "off: line 2: unexpected value '7'");
+  test::expect_error(parse_off("OFF\n-3 1 0\n"), StatusCode::ParseError, "off: line 2: invalid count '-3'");
+  test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n"), StatusCode::ParseError, "off: line 2: counts 3 vertices");
+  test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n# a comment long enough for the size check\n"),
                StatusCode::ParseError, "unexpected end of file after 2 of 3 vertices");
-  expect_error(parse_off("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n# a comment for the size check\n"),
+  test::expect_error(parse_off("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n# a comment for the size check\n"),
                StatusCode::ParseError, "unexpected end of file after 1 of 2 faces");
-  expect_error(parse_off(kTriangle + "3 0 1 2\n"), StatusCode::ParseError,
+  test::expect_error(parse_off(kTriangle + "3 0 1 2\n"), StatusCode::ParseError,
                "off: line 7: unexpected data '3' after the declared 3 vertices and 1 faces");
-  expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 57\n"), StatusCode::ParseError,
+  test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 57\n"), StatusCode::ParseError,
                "off: line 6: face index 57 out of range [0, 3)");
-  expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n"), StatusCode::ParseError,
+  test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n"), StatusCode::ParseError,
                "off: line 6: face index -1 out of range [0, 3)");
-  expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n"), StatusCode::ParseError,
+  test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n"), StatusCode::ParseError,
                "off: line 4: non-finite coordinate 'nan'");
-  expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\ninf 1 0\n3 0 1 2\n"), StatusCode::ParseError,
+  test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\ninf 1 0\n3 0 1 2\n"), StatusCode::ParseError,
                "off: line 5: non-finite coordinate 'inf'");
-  expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1    \n"), StatusCode::ParseError,
+  test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1    \n"), StatusCode::ParseError,
                "off: line 6: face with 2 corners");
-  expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0 0\n0 1 0\n3 0 1 2\n"), StatusCode::ParseError,
+  test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0 0\n0 1 0\n3 0 1 2\n"), StatusCode::ParseError,
                "off: line 4: unexpected value '0' after the 3 vertex coordinates");
-  expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0\n0 1 0\n3 0 1 2 \n"), StatusCode::ParseError,
+  test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0\n0 1 0\n3 0 1 2 \n"), StatusCode::ParseError,
                "off: line 4: vertex has fewer than 3 coordinates");
-  expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n"), StatusCode::ParseError,
+  test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n"), StatusCode::ParseError,
                "off: line 6: face has 3 indices, its count says 4");
-  expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1.5x 0 0\n0 1 0\n3 0 1 2\n"), StatusCode::ParseError,
+  test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1.5x 0 0\n0 1 0\n3 0 1 2\n"), StatusCode::ParseError,
                "off: line 4: invalid coordinate '1.5x'");
-  expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 red\n"), StatusCode::ParseError,
+  test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 red\n"), StatusCode::ParseError,
                "off: line 6: unexpected value 'red' after the face indices");
 }
 
@@ -98,11 +91,11 @@ TEST(OffReader, HugeDeclaredCountsFailFastBeforeAllocating) {
   std::string text = "OFF\n4000000000 1 0\n";
   text.resize(100, ' ');  // a 100-byte file
   const auto start = std::chrono::steady_clock::now();
-  expect_error(parse_off(text), StatusCode::ParseError, "off: line 2: counts 4000000000 vertices");
+  test::expect_error(parse_off(text), StatusCode::ParseError, "off: line 2: counts 4000000000 vertices");
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_LT(seconds, 0.5);  // rejected from the header alone
-  expect_error(parse_off("OFF\n18446744073709551615 18446744073709551615 0\n"), StatusCode::ParseError, "line 2");
-  expect_error(parse_off("OFF\n99999999999999999999 1 0\n"), StatusCode::ParseError, "line 2: invalid count");
+  test::expect_error(parse_off("OFF\n18446744073709551615 18446744073709551615 0\n"), StatusCode::ParseError, "line 2");
+  test::expect_error(parse_off("OFF\n99999999999999999999 1 0\n"), StatusCode::ParseError, "line 2: invalid count");
 }
 
 }  // namespace

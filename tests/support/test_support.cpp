@@ -67,4 +67,11 @@ CommandResult run_command(const std::string& command_line) {
   return result;
 }
 
+void expect_error(const Result<TriangleMesh>& result, StatusCode code, const std::string& substring) {
+  ASSERT_FALSE(result.ok()) << "expected an error containing '" << substring << "'";
+  EXPECT_EQ(result.status().code(), code) << result.status().message();
+  EXPECT_NE(result.status().message().find(substring), std::string::npos)
+      << "message '" << result.status().message() << "' lacks '" << substring << "'";
+}
+
 }  // namespace nmc::test

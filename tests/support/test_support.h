@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "nmc/mesh.h"
+#include "nmc/status.h"
 
 namespace nmc::test {
 
@@ -23,6 +25,14 @@ std::string cli_path();
 // A fresh, empty temporary directory for this test (removed at exit is not
 // guaranteed; it lives under the system temp dir).
 std::string make_temp_dir();
+
+// A string's bytes, for the in-memory parsers.
+inline std::span<const std::uint8_t> as_bytes(const std::string& s) {
+  return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()};
+}
+
+// A reader's failure: the expected code and a message containing `substring`.
+void expect_error(const Result<TriangleMesh>& result, StatusCode code, const std::string& substring);
 
 std::vector<std::uint8_t> read_file_bytes(const std::string& path);
 void write_file_bytes(const std::string& path, const std::string& bytes);
