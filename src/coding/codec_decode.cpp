@@ -53,9 +53,7 @@ Result<Reconstruction> reconstruct_stream(const NmcHeader& header, const Triangl
   base.positions = std::move(base_positions);
   ReconstructionInput in;
   in.base = &base;
-  in.transform = header.transform == 2   ? WaveletTransform::Loop
-                 : header.transform == 1 ? WaveletTransform::LoopUnlifted
-                                         : WaveletTransform::Butterfly;
+  in.transform = wavelet_transform(static_cast<CodecTransform>(header.transform));  // checked: 0, 1 or 2
   in.nodes = std::move(values);
   const Vec3d size{header.bbox_size[0], header.bbox_size[1], header.bbox_size[2]};
   in.flatness_abs = options.flatness * norm(size);

@@ -12,6 +12,20 @@
 
 namespace nmc::detail {
 
+// The wavelet a stream's transform byte (FORMAT.md §2.2) names; the reader
+// has checked that the byte is a CodecTransform.
+inline WaveletTransform wavelet_transform(CodecTransform transform) {
+  switch (transform) {
+    case CodecTransform::Loop:
+      return WaveletTransform::Loop;
+    case CodecTransform::LoopUnlifted:
+      return WaveletTransform::LoopUnlifted;
+    case CodecTransform::Butterfly:
+      break;
+  }
+  return WaveletTransform::Butterfly;
+}
+
 // The zerotree layout of a stream on its decoded base.
 Result<ZerotreeLayout> layout_for(const NmcHeader& header, const TriangleMesh& base_connectivity);
 

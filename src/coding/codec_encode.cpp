@@ -68,10 +68,7 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
   for (std::uint32_t v = 0; v < mesh.num_vertices(); ++v)
     if (v >= offsets[static_cast<std::size_t>(mesh.birth_level(v))])
       return invalid_mesh("encode: the hierarchy is not canonical");
-  const WaveletTransform transform =
-      options.transform == CodecTransform::Loop           ? WaveletTransform::Loop
-      : options.transform == CodecTransform::LoopUnlifted ? WaveletTransform::LoopUnlifted
-                                                          : WaveletTransform::Butterfly;
+  const WaveletTransform transform = wavelet_transform(options.transform);
   const std::uint32_t v0 = static_cast<std::uint32_t>(mesh.num_base_vertices());
   // Scale points and (Loop) the open-loop analysis that the closed loop below
   // refines. Butterfly interpolates: its scale points are the base vertices,
