@@ -41,7 +41,7 @@ Result<ZerotreeLayout> layout_for(const NmcHeader& header, const TriangleMesh& b
 
 Result<Reconstruction> reconstruct_stream(const NmcHeader& header, const TriangleMesh& base_connectivity,
                                           std::vector<NodeValue> values, std::vector<Vec3d> base_positions,
-                                          const DecodeOptions& options) {
+                                          const DecodeOptions& options, int planes_completed) {
   const int max_level = options.max_level < 0 ? header.depth : options.max_level;
   // The nodes of levels >= max_level are a suffix of the key-ordered list.
   if (max_level < header.depth)
@@ -57,6 +57,18 @@ Result<Reconstruction> reconstruct_stream(const NmcHeader& header, const Triangl
   in.nodes = std::move(values);
   const Vec3d size{header.bbox_size[0], header.bbox_size[1], header.bbox_size[2]};
   in.flatness_abs = options.flatness * norm(size);
+  // Loop streams: once every coefficient still missing is below 1/32 of the
+  // flatness threshold (at edge level 0: 2^p · step with p the lowest complete
+  // plane), the coded vertices are where the encoder's remesh put them, on
+  // the surface; Loop's zero-detail levels would pull them towards the limit
+  // surface, inside it where it is convex. The flatness pass then only adds
+  // its Butterfly predictions (FORMAT.md §2.8 step 4; RESULTS §4 "Flatness
+  // for the Loop wavelet" has the measurements that set 1/32).
+  if (in.transform != WaveletTransform::Butterfly && planes_completed > 0) {
+    const int first_plane = std::max(static_cast<int>(header.quantization_bits) - 1, static_cast<int>(header.top_plane));
+    const int lowest = first_plane - planes_completed + 1;
+    in.interpolating_flatness = lowest <= 0 || std::ldexp(header.step(), lowest) <= in.flatness_abs / 32.0;
+  }
   in.max_level = max_level;
   in.max_faces = options.max_faces;
   return reconstruct(std::move(in));
@@ -111,7 +123,8 @@ Result<DecodedMesh> decode(std::span<const std::uint8_t> bytes, const DecodeOpti
     // The node lists are no longer needed: free them before the hierarchy
     // grows (they would otherwise add to the decoder's peak heap).
     zt.state = ZerotreeState{};
-    NMC_ASSIGN_OR_RETURN(Reconstruction r, reconstruct_stream(h, s.base, std::move(values), std::move(base), options));
+    NMC_ASSIGN_OR_RETURN(Reconstruction r, reconstruct_stream(h, s.base, std::move(values), std::move(base), options,
+                                                                zt.planes_completed));
     DecodedMesh out;
     out.mesh = std::move(r.mesh);
     const std::uint64_t fixed = s.parsed.header_bytes + h.connectivity_bytes;

@@ -29,9 +29,10 @@ inline WaveletTransform wavelet_transform(CodecTransform transform) {
 // The zerotree layout of a stream on its decoded base.
 Result<ZerotreeLayout> layout_for(const NmcHeader& header, const TriangleMesh& base_connectivity);
 
-// The mesh a decoder outputs for these decoded coefficients and base points.
+// The mesh a decoder outputs for these decoded coefficients and base points,
+// decoded through `planes_completed` complete bitplane rounds.
 Result<Reconstruction> reconstruct_stream(const NmcHeader& header, const TriangleMesh& base_connectivity,
                                           std::vector<NodeValue> values, std::vector<Vec3d> base_positions,
-                                          const DecodeOptions& options);
+                                          const DecodeOptions& options, int planes_completed);
 
 }  // namespace nmc::detail

@@ -263,7 +263,7 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
       e.stream_bytes = fixed + std::min<std::uint64_t>(cp.bytes, payload.size());
       e.plane = cp.plane;
       NMC_ASSIGN_OR_RETURN(Reconstruction r, reconstruct_stream(h, connectivity.decoded, std::move(cp.values),
-                                                                std::move(cp.base), decode_options));
+                                                                std::move(cp.base), decode_options, cp.planes_completed));
       e.mesh = std::move(r.mesh);
       checkpoints->push_back(std::move(e));
     }

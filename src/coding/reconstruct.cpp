@@ -259,7 +259,14 @@ Result<Reconstruction> reconstruct(ReconstructionInput in) {
   if (flatness_pass) {
     const std::size_t before = mesh.num_vertices();
     NMC_RETURN_IF_ERROR(refine_by_flatness(mesh, positions, in));
-    if (mesh.num_vertices() != before) {
+    if (mesh.num_vertices() != before && in.interpolating_flatness) {
+      // The coded vertices keep their positions; the new ones keep the
+      // Butterfly predictions refine_by_flatness gave them.
+      const std::vector<std::uint32_t> map2 = mesh.canonicalize();
+      std::vector<Vec3d> permuted(positions.size());
+      for (std::size_t v = 0; v < positions.size(); ++v) permuted[map2[v]] = positions[v];
+      positions = std::move(permuted);
+    } else if (mesh.num_vertices() != before) {
       for (VertexRef& r : vertex_refs) {
         r.vertex = map1[r.vertex];
         r.tail = map1[r.tail];

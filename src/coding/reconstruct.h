@@ -37,6 +37,7 @@ struct ReconstructionInput {
   WaveletTransform transform = WaveletTransform::Butterfly;
   std::vector<NodeValue> nodes;        // a node list as collect_values() gives (checked inside)
   double flatness_abs = 0;             // split a leaf while its Butterfly offset exceeds this (<= 0: off)
+  bool interpolating_flatness = false; // the flatness pass keeps its Butterfly predictions (no second transform)
   int max_level = 0;                   // no face finer than this level
   std::uint64_t max_faces = 0;         // flatness stops before a level would exceed this many faces
 };

@@ -59,6 +59,7 @@ class EncoderIo {
   }
   void set_part(int part) { part_ = part; }
   void end_of_plane(int n) {
+    ++planes_;
     if (in_.checkpoints) targets_.emplace_back(coder_.bytes_needed(), n);
   }
   int point_sig(int c, std::uint32_t id, int n) const {
@@ -103,6 +104,7 @@ class EncoderIo {
     ZerotreeCheckpoint cp;
     cp.bytes = bytes;
     cp.plane = plane;
+    cp.planes_completed = planes_;
     cp.values = collect_values(state_, in_.step, in_.weighting);
     cp.base = collect_base(state_, in_.bbox_min, in_.step);
     out_.checkpoints.push_back(std::move(cp));
@@ -113,6 +115,7 @@ class EncoderIo {
   ZerotreeState& state_;
   ZerotreeEncoded& out_;
   ArithEncoder coder_;
+  int planes_ = 0;  // end_of_plane() calls so far
   std::array<std::vector<std::uint32_t>, kComponents> enc_;  // materialized node -> tree node
   std::vector<std::pair<std::uint64_t, int>> targets_;
   std::size_t next_target_ = 0;

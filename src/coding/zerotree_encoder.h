@@ -26,6 +26,7 @@ struct EncoderTree {
 struct ZerotreeCheckpoint {
   std::uint64_t bytes = 0;        // payload bytes a decoder needs for this state
   int plane = 0;                  // the last complete round
+  int planes_completed = 0;       // complete rounds in that state, as the decoder counts them
   std::vector<NodeValue> values;  // the decoder's coefficients then
   std::vector<Vec3d> base;        // the decoder's base positions then
 };

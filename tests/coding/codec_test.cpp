@@ -128,6 +128,43 @@ TEST(Codec, ClosedLoopCheckpointsAreReproducedBitForBit) {
   }
 }
 
+// Loop streams: decoded whole, the flatness pass adds Butterfly predictions
+// and leaves every coded vertex where the inverse transform put it (on the
+// encoder's surface); at a short prefix it runs Loop's zero-detail levels,
+// which move the coded vertices (codec_decode.cpp, FORMAT.md §2.8 step 4).
+TEST(Codec, LoopFlatnessKeepsTheCodedVerticesOnlyNearFullRate) {
+  SemiRegularSurface s = displaced_surface(make_torus(8, 4), 3, 0.5, 0.05, 9);
+  EncodeOptions eo;
+  eo.transform = CodecTransform::Loop;
+  std::vector<detail::EncoderCheckpoint> checkpoints;
+  EncodedStream enc = detail::encode_surface(s, eo, &checkpoints, DecodeOptions{}).value();
+  ASSERT_GE(checkpoints.size(), 10u);
+  DecodeOptions flat0;
+  flat0.flatness = 0;
+  // How many of a's positions b holds exactly.
+  auto kept = [](const TriangleMesh& a, const TriangleMesh& b) {
+    std::vector<Vec3d> pb = b.positions;
+    auto less = [](const Vec3d& x, const Vec3d& y) {
+      return x.x != y.x ? x.x < y.x : x.y != y.y ? x.y < y.y : x.z < y.z;
+    };
+    std::sort(pb.begin(), pb.end(), less);
+    std::size_t n = 0;
+    for (const Vec3d& p : a.positions) n += std::binary_search(pb.begin(), pb.end(), p, less) ? 1 : 0;
+    return n;
+  };
+  const DecodedMesh whole0 = decode(enc.bytes, flat0).value();
+  const DecodedMesh whole = decode(enc.bytes, DecodeOptions{}).value();
+  ASSERT_GT(whole.mesh.positions.size(), whole0.mesh.positions.size()) << "the flatness pass split nothing";
+  EXPECT_EQ(kept(whole0.mesh, whole.mesh), whole0.mesh.positions.size());
+  // Three rounds in: most coefficients are still missing.
+  const std::vector<std::uint8_t> prefix(enc.bytes.begin(),
+                                         enc.bytes.begin() + static_cast<std::ptrdiff_t>(checkpoints[2].stream_bytes));
+  const DecodedMesh short0 = decode(prefix, flat0).value();
+  const DecodedMesh short_flat = decode(prefix, DecodeOptions{}).value();
+  ASSERT_GT(short_flat.mesh.positions.size(), short0.mesh.positions.size());
+  EXPECT_LT(kept(short0.mesh, short_flat.mesh), short0.mesh.positions.size() / 2);
+}
+
 // Embedded: over prefixes of 2^k bytes (and the whole stream) the error
 // against the uncompressed hierarchy never increases. Tolerance: 2% of the
 // previous error plus 1e-6 of the diagonal, for the metric's sampling noise
