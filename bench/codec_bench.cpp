@@ -109,10 +109,10 @@ BENCHMARK(BM_ForwardTransform)->Unit(benchmark::kMillisecond);
 
 // Decodes the whole stream of a fixture: output vertices/s and peak heap
 // bytes per output vertex.
-void run_decode(benchmark::State& state, bool dense) {
+void run_decode(benchmark::State& state, bool dense, bool flatness = false) {
   Fixture& f = fixture(dense);
   DecodeOptions options;
-  options.flatness = 0;
+  if (!flatness) options.flatness = 0;
   std::size_t vertices = 0;
   double peak_per_vertex = 0;
   for (auto _ : state) {
@@ -138,6 +138,13 @@ BENCHMARK(BM_Decode)->Unit(benchmark::kMillisecond);
 
 void BM_DecodeDense(benchmark::State& state) { run_decode(state, true); }
 BENCHMARK(BM_DecodeDense)->Unit(benchmark::kMillisecond);
+
+// The same streams with the decoder's default flatness pass (what `nmc
+// decode` does): more output vertices, made without coefficients.
+void BM_DecodeDefaultFlatness(benchmark::State& state) { run_decode(state, false, true); }
+BENCHMARK(BM_DecodeDefaultFlatness)->Unit(benchmark::kMillisecond);
+void BM_DecodeDenseDefaultFlatness(benchmark::State& state) { run_decode(state, true, true); }
+BENCHMARK(BM_DecodeDenseDefaultFlatness)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace nmc

@@ -22,6 +22,18 @@ std::vector<std::size_t> level_vertex_offsets(const SemiRegularMesh& mesh) {
 
 namespace {
 
+// Loop's even rule: every refined vertex below v_begin moves to its stencil
+// over the coarse points (a copy, since `data` is overwritten).
+void loop_even_in_place(const SemiRegularMesh& mesh, int level, std::size_t v_begin, std::span<const Vec3d> coarse,
+                        std::vector<Vec3d>& data, Stencil& scratch) {
+  const std::vector<EvenHandle> handles = even_handles(mesh, level, v_begin);
+  for (std::size_t v = 0; v < v_begin; ++v) {
+    if (handles[v].face == kNoIndex) continue;  // not refined: identity row (and no update reaches it)
+    loop_even_stencil(mesh, level, handles[v].face, handles[v].corner, scratch);
+    data[v] = apply_stencil(scratch, coarse);
+  }
+}
+
 // One level of the in-place inverse: the odd vertices of the level hold
 // their details on entry. Their predictions and frames read only ids below
 // v_begin; Butterfly leaves those unchanged, so it reads `data` directly,
@@ -43,12 +55,7 @@ void inverse_level_in_place(const SemiRegularMesh& mesh, int level, WaveletTrans
               .to_global(data[m]);
     detail::loop_update(mesh, level, v_begin, v_end, world, -kLoopUpdate, loop_coarse);
     coarse = loop_coarse;
-    const std::vector<EvenHandle> handles = even_handles(mesh, level, v_begin);
-    for (std::size_t v = 0; v < v_begin; ++v) {
-      if (handles[v].face == kNoIndex) continue;  // not refined: identity row (and no update reaches it)
-      loop_even_stencil(mesh, level, handles[v].face, handles[v].corner, scratch);
-      data[v] = apply_stencil(scratch, coarse);
-    }
+    loop_even_in_place(mesh, level, v_begin, coarse, data, scratch);
     for (std::size_t m = v_begin; m < v_end; ++m)
       data[m] = detail::predict(mesh, level, mesh.parent_edge(static_cast<std::uint32_t>(m)), transform, coarse, scratch) +
                 world[m - v_begin];
@@ -57,12 +64,7 @@ void inverse_level_in_place(const SemiRegularMesh& mesh, int level, WaveletTrans
   if (transform == WaveletTransform::LoopUnlifted) {
     loop_coarse.assign(data.begin(), data.begin() + static_cast<std::ptrdiff_t>(v_begin));
     coarse = loop_coarse;
-    const std::vector<EvenHandle> handles = even_handles(mesh, level, v_begin);
-    for (std::size_t v = 0; v < v_begin; ++v) {
-      if (handles[v].face == kNoIndex) continue;  // not refined: identity row
-      loop_even_stencil(mesh, level, handles[v].face, handles[v].corner, scratch);
-      data[v] = apply_stencil(scratch, coarse);
-    }
+    loop_even_in_place(mesh, level, v_begin, coarse, data, scratch);
   }
   for (std::size_t v = v_begin; v < v_end; ++v) {
     const EdgeRef e = mesh.parent_edge(static_cast<std::uint32_t>(v));
