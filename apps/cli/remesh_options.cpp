@@ -7,7 +7,7 @@ namespace nmc::cli {
 
 void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string& prefix) {
   app.add_option("--base-vertices", options.base_vertices,
-                 prefix + "base mesh size (0: automatic: the best of four sizes around sqrt(V)/2, measured; "
+                 prefix + "base mesh size (0: automatic: the best of several sizes around sqrt(V), measured; "
                           "with or without base relaxation, measured)")
       ->check(CLI::Range(std::size_t{0}, std::size_t{1} << 24))
       ->capture_default_str();

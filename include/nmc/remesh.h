@@ -28,8 +28,20 @@
 
 namespace nmc {
 
+// How the automatic base size is chosen (RemeshOptions::base_choice).
+enum class BaseChoice : std::uint8_t {
+  // For coding (nmc encode, nmc rd): the best of 0.2, 0.33, 0.5, 0.8 and
+  // 1.3 × sqrt(V) base vertices, measured, where a larger size must win by
+  // 0.5 dB (the base's positions are bytes at the lowest rates).
+  Coding,
+  // For the remesh alone (nmc remesh): the closest of 0.2 … 1.3, 2.0 and
+  // 3.0 × sqrt(V), measured, whatever the size.
+  Remesh,
+};
+
 struct RemeshOptions {
-  std::size_t base_vertices = 0;  // 0: automatic (the best of 0.2, 0.33, 0.5, 0.8, 1.3 × sqrt(V), measured; a larger size must win by 0.5 dB); relaxed or not, measured
+  std::size_t base_vertices = 0;  // 0: automatic, as base_choice says; either way relaxed or not, measured
+  BaseChoice base_choice = BaseChoice::Coding;
   int levels = 6;                 // maximum depth J, [1, 12]
   double max_error = 0;           // stop refining faces below this error (relative to the diagonal); 0: none
   std::size_t max_vertices = 0;   // vertex budget; 0: 1.49 x the input's referenced vertices

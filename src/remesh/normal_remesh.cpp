@@ -22,6 +22,7 @@
 #include <future>
 #include <optional>
 #include <queue>
+#include <span>
 #include <string>
 #include <unordered_map>
 
@@ -78,6 +79,12 @@ constexpr double kMaxHitRatio = 0.5;
 // keep their smaller bases by the measured choice). With kLargerBaseFactor
 // below, fertility, feline, armadillo, horse, venus and ogre take it.
 constexpr double kBaseSizeFactors[] = {0.2, 0.33, 0.5, 0.8, 1.3};
+// BaseChoice::Remesh adds 2.0 and 3.0 (2026-12-17, forced sizes against the
+// ninth table's choices: armadillo-43k 270 -> 416 base vertices 76.31 ->
+// 79.31 dB, 600: 79.50; feline 290 -> 447 82.87 -> 83.83; dinosaur 94 -> 237
+// -> 355 74.06 -> 74.99 -> 75.14; bunny 93 -> 373 -> 560 81.89 -> 82.29 ->
+// 82.49). The larger bases need fewer levels for the same vertex budget.
+constexpr double kRemeshBaseSizeFactors[] = {0.2, 0.33, 0.5, 0.8, 1.3, 2.0, 3.0};
 constexpr std::size_t kSelectionSamples = 100000;
 // A larger candidate replaces a smaller one only if its remesh is at least
 // 0.5 dB closer to the input (RMS ratio 10^(-0.5/20)): the base's positions
@@ -996,7 +1003,11 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
       // candidate reached would give the same remesh again (the simplifier
       // is deterministic), so it is skipped (the speculative one discarded).
       std::vector<std::size_t> targets;
-      for (double factor : kBaseSizeFactors) {
+      const bool for_coding = options.base_choice == BaseChoice::Coding;
+      const std::span<const double> factors =
+          for_coding ? std::span<const double>(kBaseSizeFactors) : std::span<const double>(kRemeshBaseSizeFactors);
+      const double larger_factor = for_coding ? kLargerBaseFactor : 1.0;
+      for (double factor : factors) {
         const auto target = std::max<std::size_t>(4, static_cast<std::size_t>(factor * root));
         if (targets.empty() || target > targets.back()) targets.push_back(target);
       }
@@ -1012,14 +1023,14 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
             return c.status();
           }
           reached = c->result.stats.base_vertices;
-          judge(targets[i], true, *c, kLargerBaseFactor);
+          judge(targets[i], true, *c, larger_factor);
         }
         if (!next.valid()) continue;
         Result<Candidate> c = next.get();
         if (targets[i + 1] <= reached) continue;
         if (!c.ok()) return c.status();
         reached = c->result.stats.base_vertices;
-        judge(targets[i + 1], true, *c, kLargerBaseFactor);
+        judge(targets[i + 1], true, *c, larger_factor);
       }
       if (best->stats.base_relaxed) {
         Result<Candidate> c = evaluate(best_target, false, options.quiet);

@@ -195,11 +195,12 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   std::string dir = test::make_temp_dir();
   const std::string in = dir + "/m.ply";
   ASSERT_EQ(run_command(nmc_cmd("generate molecule -q --resolution 32 -o " + in)).exit_code, 0);
-  // The automatic choice of this molecule's base (92 of 14, 23, 35, 56, 92),
-  // forced: the same remesh for 2 remeshes instead of 6 (30 s under ASan).
-  // The automatic choice is tested in remesh_test.cpp.
+  // The automatic coding choice of this molecule's base (92 of 14, 23, 35,
+  // 56, 92), forced: 2 remeshes instead of 6 or more (30 s under ASan). The
+  // automatic choices are tested in remesh_test.cpp.
   nlohmann::json j = run_json("remesh -q --json --metric-samples 20000 --base-vertices 92 " + in + " -o " + dir + "/m.nrm");
   ASSERT_FALSE(j.is_discarded());
+  EXPECT_EQ(j["base_choice"], "remesh");  // nmc remesh's default
   for (const char* key : {"base_vertices", "base_relaxed", "levels", "vertices", "faces", "non_normal",
                           "non_normal_fraction", "rms_rel", "max_rel", "psnr_db", "seconds"})
     EXPECT_TRUE(j.contains(key)) << key;

@@ -197,6 +197,27 @@ TEST(NormalRemesh, AutomaticChoiceIsDeterministicAndMatchesItsForcedSize) {
   }
 }
 
+// BaseChoice::Remesh (nmc remesh) takes the closest candidate, 2.0 and 3.0 x
+// sqrt(V) included; the coding choice's margin keeps smaller bases. The closest one
+// is therefore at least as large and at least as close (up to the metric's
+// sampling: 1 %).
+TEST(NormalRemesh, RemeshBaseChoiceIsAtLeastAsCloseAsTheCodingChoice) {
+  const TriangleMesh input = make_torus(40, 20);  // candidates 5, 9, 14, 22, 36, 56, 84
+  RemeshOptions remesh_choice;
+  remesh_choice.base_choice = BaseChoice::Remesh;
+  Result<RemeshResult> coding = normal_remesh(input), closest = normal_remesh(input, remesh_choice);
+  ASSERT_TRUE(coding.ok()) << coding.status().message();
+  ASSERT_TRUE(closest.ok()) << closest.status().message();
+  EXPECT_GE(closest->stats.base_vertices, coding->stats.base_vertices);
+  MetricOptions metric;
+  metric.samples = 100000;
+  const double rms_coding = measure_error(input, coding->surface->mesh.extract(coding->surface->positions), metric)->rms;
+  const double rms_closest = measure_error(input, closest->surface->mesh.extract(closest->surface->positions), metric)->rms;
+  std::printf("base vertices: coding %zu (rms %.3g), remesh %zu (rms %.3g)\n", coding->stats.base_vertices, rms_coding,
+              closest->stats.base_vertices, rms_closest);
+  EXPECT_LE(rms_closest, 1.01 * rms_coding);
+}
+
 // Pierced vertices lie on the input and have purely normal Butterfly details.
 TEST(NormalRemesh, PiercedVerticesAreOnTheSurfaceWithNormalDetails) {
   for (const char* name : {"icosphere", "torus", "cylinder"}) {
