@@ -177,6 +177,7 @@ int run_encode(const EncodeArgs& args, bool target_given) {
     const RemeshStats& s = remeshed->stats;
     const double odd = static_cast<double>(s.vertices - s.base_vertices);
     remesh_report = {{"mode", args.remesh},
+                     {"base_choice", base_choice_name(remesh_options.base_choice)},
                      {"base_vertices", s.base_vertices},
                      {"base_faces", s.base_faces},
                      {"base_relaxed", s.base_relaxed},

@@ -177,6 +177,7 @@ Result<RemeshStage> remesh_input(RdRun& run, RemeshOptions options, bool pierce,
                      " dB");
   RemeshStage stage{result->surface,
                     {{"pierce", pierce},
+                     {"base_choice", base_choice_name(options.base_choice)},
                      {"input_vertices", s.input_vertices},
                      {"base_vertices", s.base_vertices},
                      {"base_faces", s.base_faces},

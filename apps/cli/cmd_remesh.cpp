@@ -19,13 +19,11 @@ struct RemeshArgs {
   std::string input, output;
   RemeshOptions options;
   std::size_t metric_samples = 300000;
-  std::string base_choice = "remesh";
   bool parametric = false, json = false, quiet = false;
 };
 
 int run_remesh(RemeshArgs args) {
   Progress progress{args.quiet};
-  args.options.base_choice = args.base_choice == "coding" ? BaseChoice::Coding : BaseChoice::Remesh;
   const bool nrm = args.output.size() >= 4 && args.output.compare(args.output.size() - 4, 4, ".nrm") == 0;
   if (!nrm) {
     Result<MeshFormat> format = mesh_format_from_path(args.output);
@@ -72,7 +70,7 @@ int run_remesh(RemeshArgs args) {
                 {"base_vertices", s.base_vertices},
                 {"base_faces", s.base_faces},
                 {"base_relaxed", s.base_relaxed},
-                {"base_choice", args.base_choice},
+                {"base_choice", base_choice_name(args.options.base_choice)},
                 {"levels", s.levels},
                 {"vertices", s.vertices},
                 {"faces", s.faces},
@@ -94,14 +92,10 @@ Runner add_remesh_command(CLI::App& app) {
   auto args = std::make_shared<RemeshArgs>();
   app.add_option("input", args->input, "Input mesh (.ply, .obj, .off)")->required();
   app.add_option("-o,--output", args->output, "Output: .nrm (for nmc encode) or a mesh (.ply, .obj, .off)")->required();
+  args->options.base_choice = BaseChoice::Remesh;  // the closest remesh; encode and rd default to coding
   add_remesh_options(app, args->options, "");
   app.add_option("--metric-samples", args->metric_samples, "Samples per direction for the reported error")
       ->check(CLI::Range(std::size_t{1000}, std::size_t{1} << 26))
-      ->capture_default_str();
-  app.add_option("--base-choice", args->base_choice,
-                 "Automatic base size: remesh (the closest remesh: 0.2 ... 3.0 x sqrt(V), measured) or coding "
-                 "(what nmc encode uses: 0.2 ... 1.3 x sqrt(V), a larger size must win by 0.5 dB)")
-      ->check(CLI::IsMember({"remesh", "coding"}))
       ->capture_default_str();
   app.add_flag("--parametric", args->parametric, "No piercing: every new vertex at its parametric midpoint");
   app.add_flag("--json", args->json, "Print a JSON report on stdout");

@@ -27,7 +27,11 @@ Runner add_rd_command(CLI::App& app);
 
 // --base-vertices, --levels, --max-error, --max-vertices into `options`;
 // `prefix` starts each help text ("Remesh: " where other options come first).
+// --base-choice's default is `options.base_choice` as the caller set it.
 void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string& prefix);
+
+// "remesh" or "coding", as --base-choice and the JSON reports spell it.
+inline const char* base_choice_name(BaseChoice choice) { return choice == BaseChoice::Remesh ? "remesh" : "coding"; }
 
 // How a prefix is measured against the input: our metric with `samples`
 // points per direction, on the decoding with this flatness (DecodeOptions).

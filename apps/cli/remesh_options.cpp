@@ -20,6 +20,17 @@ void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string
       ->capture_default_str();
   app.add_option("--max-vertices", options.max_vertices, prefix + "vertex budget (0: 1.49 x the input's vertices)")
       ->capture_default_str();
+  // The default is the caller's: remesh for nmc remesh, coding elsewhere.
+  // `options` outlives the parse (it lives in the command's argument struct).
+  app.add_option_function<std::string>(
+         "--base-choice",
+         [&options](const std::string& value) {
+           options.base_choice = value == "remesh" ? BaseChoice::Remesh : BaseChoice::Coding;
+         },
+         prefix + "automatic base size: remesh (the closest remesh of 0.2 ... 3.0 x sqrt(V), measured) or "
+                  "coding (what suits low rates: 0.2 ... 1.3 x sqrt(V), a larger size must be 0.5 dB closer)")
+      ->check(CLI::IsMember({"remesh", "coding"}))
+      ->default_str(base_choice_name(options.base_choice));
 }
 
 }  // namespace nmc::cli

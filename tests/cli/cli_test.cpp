@@ -222,6 +222,24 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   EXPECT_FALSE(fs::exists(dir + "/fin.nrm"));
 }
 
+// --base-choice passes through nmc encode: with "remesh" it codes the base
+// nmc remesh chooses by default (a 512-vertex torus: 67 base vertices, where
+// the coding choice takes 29).
+TEST(Cli, EncodeTakesTheRemeshBaseChoice) {
+  const std::string dir = test::make_temp_dir();
+  const std::string in = dir + "/t.off";
+  ASSERT_EQ(run_command(nmc_cmd("generate torus -q -o " + in)).exit_code, 0);
+  nlohmann::json remesh = run_json("remesh -q --json --metric-samples 5000 " + in + " -o " + dir + "/t.nrm");
+  nlohmann::json encode =
+      run_json("encode -q --json --metric-samples 5000 --base-choice remesh " + in + " -o " + dir + "/t.nmc");
+  ASSERT_FALSE(remesh.is_discarded());
+  ASSERT_FALSE(encode.is_discarded());
+  EXPECT_EQ(remesh["base_choice"], "remesh");
+  EXPECT_EQ(encode["remesh"]["base_choice"], "remesh");
+  EXPECT_EQ(encode["remesh"]["base_vertices"].get<int>(), remesh["base_vertices"].get<int>());
+  EXPECT_GT(remesh["base_vertices"].get<int>(), 29);  // larger than the coding choice here
+}
+
 TEST(Cli, InfoOnASemiRegularRemesh) {
   std::string dir = test::make_temp_dir();
   std::string path = dir + "/torus.nrm";

@@ -74,6 +74,7 @@ TEST(CliRd, SlowMoleculeCurvesAreMonotoneAndPlotted) {
   const long long vertices = report["input_vertices"].get<long long>();
   EXPECT_GT(vertices, 1000);
   EXPECT_TRUE(report["remesh"]["psnr_db"].is_number());
+  EXPECT_EQ(report["remesh"]["base_choice"], "coding");  // rd's default
   EXPECT_EQ(report["csv"].get<std::string>(), out + "/rd.csv");
 
   std::string header;
