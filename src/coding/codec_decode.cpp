@@ -65,8 +65,7 @@ Result<Reconstruction> reconstruct_stream(const NmcHeader& header, const Triangl
   // its Butterfly predictions (FORMAT.md §2.8 step 4; RESULTS §4 "Flatness
   // for the Loop wavelet" has the measurements that set 1/32).
   if (in.transform != WaveletTransform::Butterfly && planes_completed > 0) {
-    const int first_plane = std::max(static_cast<int>(header.quantization_bits) - 1, static_cast<int>(header.top_plane));
-    const int lowest = first_plane - planes_completed + 1;
+    const int lowest = first_plane(header.quantization_bits, header.top_plane) - planes_completed + 1;
     in.interpolating_flatness = lowest <= 0 || std::ldexp(header.step(), lowest) <= in.flatness_abs / 32.0;
   }
   in.max_level = max_level;

@@ -248,7 +248,7 @@ Result<Reconstruction> reconstruct(ReconstructionInput in) {
   };
   const bool flatness_pass = in.flatness_abs > 0 && in.max_level > 0;
   std::vector<Vec3d> positions = fill_coefficients(map1);
-  if (!flatness_pass) {  // only a second transform needs these again
+  if (!flatness_pass || in.interpolating_flatness) {  // only a second transform needs these again
     std::vector<NodeValue>().swap(in.nodes);
     std::vector<VertexRef>().swap(vertex_refs);
     std::vector<std::uint32_t>().swap(map1);
@@ -259,21 +259,20 @@ Result<Reconstruction> reconstruct(ReconstructionInput in) {
   if (flatness_pass) {
     const std::size_t before = mesh.num_vertices();
     NMC_RETURN_IF_ERROR(refine_by_flatness(mesh, positions, in));
-    if (mesh.num_vertices() != before && in.interpolating_flatness) {
-      // The coded vertices keep their positions; the new ones keep the
-      // Butterfly predictions refine_by_flatness gave them.
+    if (mesh.num_vertices() != before) {
       const std::vector<std::uint32_t> map2 = mesh.canonicalize();
-      std::vector<Vec3d> permuted(positions.size());
-      for (std::size_t v = 0; v < positions.size(); ++v) permuted[map2[v]] = positions[v];
-      positions = std::move(permuted);
-    } else if (mesh.num_vertices() != before) {
-      for (VertexRef& r : vertex_refs) {
-        r.vertex = map1[r.vertex];
-        r.tail = map1[r.tail];
+      if (in.interpolating_flatness) {
+        // The coded vertices keep their positions; the new ones keep the
+        // Butterfly predictions refine_by_flatness gave them.
+        positions = SemiRegularMesh::remap_positions(positions, map2);
+      } else {
+        for (VertexRef& r : vertex_refs) {
+          r.vertex = map1[r.vertex];
+          r.tail = map1[r.tail];
+        }
+        positions = fill_coefficients(map2);
+        inverse_transform_in_place(mesh, positions, in.transform);
       }
-      std::vector<std::uint32_t> map2 = mesh.canonicalize();
-      positions = fill_coefficients(map2);
-      inverse_transform_in_place(mesh, positions, in.transform);
     }
   }
   Reconstruction out;

@@ -140,6 +140,11 @@ struct ZerotreeState {
 
 inline int level_ctx(int level) { return std::min(level, kLevelContexts - 1); }
 
+// The plane of the first round: the base coordinates' top bit or the
+// zerotree's top plane, whichever is higher. Round k (k = 1, 2, ...)
+// completes plane first_plane - k + 1.
+inline int first_plane(int base_bits, int top_plane) { return std::max(base_bits - 1, top_plane); }
+
 // Runs the whole schedule. Io must provide:
 //   int code(BitModel&, int bit)  — encoder: codes `bit`, returns it; decoder: returns the decoded bit
 //   int code_bypass(int bit)
@@ -154,7 +159,7 @@ inline int level_ctx(int level) { return std::min(level, kLevelContexts - 1); }
 template <class Io>
 RunResult run_zerotree(ZerotreeState& s, Io& io) {
   const int top = s.layout.top_plane;
-  const int first_plane = std::max(s.layout.base_bits - 1, top);
+  const int start = first_plane(s.layout.base_bits, top);
   auto lip_ctx = [&](ComponentState& c, const ZtNode& node) -> BitModel& {
     int parent_sig = 0, siblings = 0;
     if (node.parent != kNoNode) {
@@ -251,7 +256,7 @@ RunResult run_zerotree(ZerotreeState& s, Io& io) {
     }
     return RunResult::Complete;
   };
-  for (int n = first_plane; n >= 0; --n) {
+  for (int n = start; n >= 0; --n) {
     if (n < s.layout.base_bits) {
       io.set_part(0);
       for (std::size_t i = 0; i < s.base_value.size(); ++i) {

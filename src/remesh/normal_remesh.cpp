@@ -78,13 +78,14 @@ constexpr double kMaxHitRatio = 0.5;
 // -> 82.24, dinosaur 74.06 -> 74.47, and lower on skull and fandisk (which
 // keep their smaller bases by the measured choice). With kLargerBaseFactor
 // below, fertility, feline, armadillo, horse, venus and ogre take it.
-constexpr double kBaseSizeFactors[] = {0.2, 0.33, 0.5, 0.8, 1.3};
-// BaseChoice::Remesh adds 2.0 and 3.0 (2026-12-17, forced sizes against the
-// ninth table's choices: armadillo-43k 270 -> 416 base vertices 76.31 ->
-// 79.31 dB, 600: 79.50; feline 290 -> 447 82.87 -> 83.83; dinosaur 94 -> 237
-// -> 355 74.06 -> 74.99 -> 75.14; bunny 93 -> 373 -> 560 81.89 -> 82.29 ->
-// 82.49). The larger bases need fewer levels for the same vertex budget.
-constexpr double kRemeshBaseSizeFactors[] = {0.2, 0.33, 0.5, 0.8, 1.3, 2.0, 3.0};
+// BaseChoice::Coding uses the first kCodingBaseSizes of them; BaseChoice::
+// Remesh adds 2.0 and 3.0 (2026-12-17, forced sizes against the ninth table's
+// choices: armadillo-43k 270 -> 416 base vertices 76.31 -> 79.31 dB, 600:
+// 79.50; feline 290 -> 447 82.87 -> 83.83; dinosaur 94 -> 237 -> 355 74.06 ->
+// 74.99 -> 75.14; bunny 93 -> 373 -> 560 81.89 -> 82.29 -> 82.49). The larger
+// bases need fewer levels for the same vertex budget.
+constexpr double kBaseSizeFactors[] = {0.2, 0.33, 0.5, 0.8, 1.3, 2.0, 3.0};
+constexpr std::size_t kCodingBaseSizes = 5;
 constexpr std::size_t kSelectionSamples = 100000;
 // A larger candidate replaces a smaller one only if its remesh is at least
 // 0.5 dB closer to the input (RMS ratio 10^(-0.5/20)): the base's positions
@@ -1005,7 +1006,7 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
       std::vector<std::size_t> targets;
       const bool for_coding = options.base_choice == BaseChoice::Coding;
       const std::span<const double> factors =
-          for_coding ? std::span<const double>(kBaseSizeFactors) : std::span<const double>(kRemeshBaseSizeFactors);
+          std::span<const double>(kBaseSizeFactors).first(for_coding ? kCodingBaseSizes : std::size(kBaseSizeFactors));
       const double larger_factor = for_coding ? kLargerBaseFactor : 1.0;
       for (double factor : factors) {
         const auto target = std::max<std::size_t>(4, static_cast<std::size_t>(factor * root));

@@ -60,17 +60,17 @@ TEST(ObjReader, Errors) {
   test::expect_error(parse_obj(""), StatusCode::ParseError, "empty");
   test::expect_error(parse_obj("# only a comment\n\n"), StatusCode::ParseError, "obj: no vertex ('v') records");
   test::expect_error(parse_obj(three + "f 0 1 2\n"), StatusCode::ParseError,
-               "obj: line 4: vertex index 0 is invalid (OBJ indices start at 1)");
+                     "obj: line 4: vertex index 0 is invalid (OBJ indices start at 1)");
   test::expect_error(parse_obj(three + "f 1 2 3\nf 1 2 4\nf 1 2 3\n"), StatusCode::ParseError,
-               "obj: line 5: vertex index 4 out of range [1, 3]");
+                     "obj: line 5: vertex index 4 out of range [1, 3]");
   test::expect_error(parse_obj(three + "f -1 -2 -4\n"), StatusCode::ParseError,
-               "obj: line 4: relative vertex index -4 out of range (3 vertices defined so far)");
+                     "obj: line 4: relative vertex index -4 out of range (3 vertices defined so far)");
   test::expect_error(parse_obj(three + "f 1 2 99999999999999999999\n"), StatusCode::ParseError,
-               "obj: line 4: vertex index 99999999999999999999 out of range");
+                     "obj: line 4: vertex index 99999999999999999999 out of range");
   test::expect_error(parse_obj(three + "f 1 2\n"), StatusCode::ParseError, "obj: line 4: face with 2 corners");
   test::expect_error(parse_obj(three + "f\n"), StatusCode::ParseError, "obj: line 4: face with 0 corners");
   test::expect_error(parse_obj(three + "f 1/1/1/1 2 3\n"), StatusCode::ParseError,
-               "obj: line 4: invalid face corner '1/1/1/1'");
+                     "obj: line 4: invalid face corner '1/1/1/1'");
   test::expect_error(parse_obj(three + "f 1/x 2 3\n"), StatusCode::ParseError, "obj: line 4: invalid face corner '1/x'");
   test::expect_error(parse_obj(three + "f a 2 3\n"), StatusCode::ParseError, "obj: line 4: invalid face corner 'a'");
   test::expect_error(parse_obj("v 0 0 nan\n"), StatusCode::ParseError, "obj: line 1: non-finite vertex coordinate");
@@ -80,7 +80,7 @@ TEST(ObjReader, Errors) {
   test::expect_error(parse_obj("v 0 0 0x1\n"), StatusCode::ParseError, "obj: line 1: invalid coordinate '0x1'");
   test::expect_error(parse_obj("v 1e400 0 0\n"), StatusCode::ParseError, "obj: line 1: coordinate '1e400' out of range");
   test::expect_error(parse_obj(three + "\x01\x02\x03 garbage\n"), StatusCode::ParseError,
-               "obj: line 4: unexpected record '\\x01\\x02\\x03'");
+                     "obj: line 4: unexpected record '\\x01\\x02\\x03'");
 }
 
 }  // namespace

@@ -60,31 +60,31 @@ TEST(OffReader, Errors) {
   test::expect_error(parse_off("OFF\n-3 1 0\n"), StatusCode::ParseError, "off: line 2: invalid count '-3'");
   test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n"), StatusCode::ParseError, "off: line 2: counts 3 vertices");
   test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n# a comment long enough for the size check\n"),
-               StatusCode::ParseError, "unexpected end of file after 2 of 3 vertices");
+                     StatusCode::ParseError, "unexpected end of file after 2 of 3 vertices");
   test::expect_error(parse_off("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n# a comment for the size check\n"),
-               StatusCode::ParseError, "unexpected end of file after 1 of 2 faces");
+                     StatusCode::ParseError, "unexpected end of file after 1 of 2 faces");
   test::expect_error(parse_off(kTriangle + "3 0 1 2\n"), StatusCode::ParseError,
-               "off: line 7: unexpected data '3' after the declared 3 vertices and 1 faces");
+                     "off: line 7: unexpected data '3' after the declared 3 vertices and 1 faces");
   test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 57\n"), StatusCode::ParseError,
-               "off: line 6: face index 57 out of range [0, 3)");
+                     "off: line 6: face index 57 out of range [0, 3)");
   test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n"), StatusCode::ParseError,
-               "off: line 6: face index -1 out of range [0, 3)");
+                     "off: line 6: face index -1 out of range [0, 3)");
   test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n"), StatusCode::ParseError,
-               "off: line 4: non-finite coordinate 'nan'");
+                     "off: line 4: non-finite coordinate 'nan'");
   test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\ninf 1 0\n3 0 1 2\n"), StatusCode::ParseError,
-               "off: line 5: non-finite coordinate 'inf'");
+                     "off: line 5: non-finite coordinate 'inf'");
   test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1    \n"), StatusCode::ParseError,
-               "off: line 6: face with 2 corners");
+                     "off: line 6: face with 2 corners");
   test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0 0\n0 1 0\n3 0 1 2\n"), StatusCode::ParseError,
-               "off: line 4: unexpected value '0' after the 3 vertex coordinates");
+                     "off: line 4: unexpected value '0' after the 3 vertex coordinates");
   test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0\n0 1 0\n3 0 1 2 \n"), StatusCode::ParseError,
-               "off: line 4: vertex has fewer than 3 coordinates");
+                     "off: line 4: vertex has fewer than 3 coordinates");
   test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n"), StatusCode::ParseError,
-               "off: line 6: face has 3 indices, its count says 4");
+                     "off: line 6: face has 3 indices, its count says 4");
   test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1.5x 0 0\n0 1 0\n3 0 1 2\n"), StatusCode::ParseError,
-               "off: line 4: invalid coordinate '1.5x'");
+                     "off: line 4: invalid coordinate '1.5x'");
   test::expect_error(parse_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 red\n"), StatusCode::ParseError,
-               "off: line 6: unexpected value 'red' after the face indices");
+                     "off: line 6: unexpected value 'red' after the face indices");
 }
 
 TEST(OffReader, HugeDeclaredCountsFailFastBeforeAllocating) {

@@ -242,29 +242,29 @@ TEST(PlyReader, HeaderErrors) {
   test::expect_error(parse_ply(""), StatusCode::ParseError, "empty");
   test::expect_error(parse_ply("plx\nformat ascii 1.0\nend_header\n"), StatusCode::ParseError, "ply: line 1:");
   test::expect_error(parse_ply("ply\nformat binary_middle_endian 1.0\nend_header\n"), StatusCode::UnsupportedFormat,
-               "ply: line 2: unsupported format 'binary_middle_endian'");
+                     "ply: line 2: unsupported format 'binary_middle_endian'");
   test::expect_error(parse_ply("ply\nformat ascii 2.0\nend_header\n"), StatusCode::UnsupportedFormat, "line 2");
   test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement vertex 0\n"), StatusCode::ParseError, "missing end_header");
   test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
                          "property float z\nelement face 0\nproperty list float int vertex_indices\nend_header\n"),
                StatusCode::ParseError, "line 8: list count type 'float' is not an integer type");
   test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n1 2\n"),
-               StatusCode::ParseError, "line 3: vertex element has no property 'z'");
+                     StatusCode::ParseError, "line 3: vertex element has no property 'z'");
   test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n"),
-               StatusCode::ParseError, "no vertex element");
+                     StatusCode::ParseError, "no vertex element");
   test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
                          "property float z\nelement face 0\nproperty list uchar int corners\nend_header\n"),
                StatusCode::ParseError, "line 7: face element has no vertex_indices list");
   test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement vertex 0\nproperty quad x\nend_header\n"),
-               StatusCode::ParseError, "line 4: unknown property type 'quad'");
+                     StatusCode::ParseError, "line 4: unknown property type 'quad'");
   test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement vertex 1 2\nend_header\n"), StatusCode::ParseError,
-               "line 3: malformed element line");
+                     "line 3: malformed element line");
   test::expect_error(parse_ply("ply\nformat ascii 1.0\nbogus\nend_header\n"), StatusCode::ParseError,
-               "line 3: unknown header keyword 'bogus'");
+                     "line 3: unknown header keyword 'bogus'");
   test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nelement vertex 0\nend_header\n"),
-               StatusCode::ParseError, "line 5: duplicate element 'vertex'");
+                     StatusCode::ParseError, "line 5: duplicate element 'vertex'");
   test::expect_error(parse_ply("ply\nelement vertex 0\nend_header\n"), StatusCode::ParseError,
-               "line 2: element before the format line");
+                     "line 2: element before the format line");
 }
 
 TEST(PlyReader, HugeDeclaredCountsFailFastBeforeAllocating) {
@@ -290,7 +290,7 @@ TEST(PlyReader, HugeDeclaredCountsFailFastBeforeAllocating) {
                StatusCode::ParseError, "line 7: element 'face' declares 4000000000 records");
   // Counts beyond 64 bits are malformed, not a wrap-around.
   test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement vertex 99999999999999999999\nend_header\n"),
-               StatusCode::ParseError, "line 3");
+                     StatusCode::ParseError, "line 3");
 }
 
 TEST(PlyReader, BinaryDataErrorsNameTheByte) {
@@ -309,31 +309,31 @@ TEST(PlyReader, BinaryDataErrorsNameTheByte) {
   // Vertices take 36 bytes, then the count (1) and two indices (8).
   const std::size_t last_index_at = data + 36 + 1 + 8;
   test::expect_error(parse_ply(body_with(3, 0.0f)), StatusCode::ParseError,
-               "ply: byte " + std::to_string(last_index_at) + ": face index 3 out of range [0, 3)");
+                     "ply: byte " + std::to_string(last_index_at) + ": face index 3 out of range [0, 3)");
   test::expect_error(parse_ply(body_with(-1, 0.0f)), StatusCode::ParseError,
-               "ply: byte " + std::to_string(last_index_at) + ": face index -1 out of range [0, 3)");
+                     "ply: byte " + std::to_string(last_index_at) + ": face index -1 out of range [0, 3)");
   test::expect_error(parse_ply(body_with(2, std::numeric_limits<float>::quiet_NaN())), StatusCode::ParseError,
-               "ply: byte " + std::to_string(data) + ": non-finite vertex coordinate");
+                     "ply: byte " + std::to_string(data) + ": non-finite vertex coordinate");
   test::expect_error(parse_ply(body_with(2, std::numeric_limits<float>::infinity())), StatusCode::ParseError,
-               "ply: byte " + std::to_string(data) + ": non-finite");
+                     "ply: byte " + std::to_string(data) + ": non-finite");
   // Truncated by one byte: the header's size bound already catches it. With
   // a quad (more than the 3-index lower bound) the data reader does.
   std::string full = body_with(2, 0.0f);
   test::expect_error(parse_ply(full.substr(0, full.size() - 1)), StatusCode::ParseError,
-               "ply: line 7: element 'face' declares 1 records, more than the 48 bytes");
+                     "ply: line 7: element 'face' declares 1 records, more than the 48 bytes");
   BinaryBody quad(false);
   for (int i = 0; i < 9; ++i) quad.put(0.0f);
   quad.put(std::uint8_t{4}).put(std::int32_t{0}).put(std::int32_t{1}).put(std::int32_t{2}).put(std::int16_t{0});
   test::expect_error(parse_ply(header + quad.str()), StatusCode::ParseError,
-               "ply: byte " + std::to_string(data + 36 + 1) + ": unexpected end of data in element 'face' (record 0 of 1)");
+                     "ply: byte " + std::to_string(data + 36 + 1) + ": unexpected end of data in element 'face' (record 0 of 1)");
   test::expect_error(parse_ply(full + "x"), StatusCode::ParseError,
-               "ply: byte " + std::to_string(full.size()) + ": 1 unexpected bytes after the last element");
+                     "ply: byte " + std::to_string(full.size()) + ": 1 unexpected bytes after the last element");
   // A face with two corners, and a list length far beyond the data.
   BinaryBody two(false);
   for (int i = 0; i < 9; ++i) two.put(0.0f);
   two.put(std::uint8_t{2}).put(std::int32_t{0}).put(std::int32_t{1}).put(std::int32_t{0});
   test::expect_error(parse_ply(header + two.str()), StatusCode::ParseError,
-               "ply: byte " + std::to_string(data + 36) + ": face with 2 corners");
+                     "ply: byte " + std::to_string(data + 36) + ": face with 2 corners");
   const std::string uint_header =
       "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
       "property float z\nelement face 1\nproperty list uint int vertex_indices\nend_header\n";
@@ -348,35 +348,35 @@ TEST(PlyReader, BinaryDataErrorsNameTheByte) {
       "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
       "property float y\nproperty float z\nelement face 1\nproperty list int int vertex_indices\nend_header\n";
   test::expect_error(parse_ply(int_header + negative.str()), StatusCode::ParseError,
-               "ply: byte " + std::to_string(int_header.size() + 36) + ": negative list length -3");
+                     "ply: byte " + std::to_string(int_header.size() + 36) + ": negative list length -3");
 }
 
 TEST(PlyReader, AsciiDataErrorsNameTheLine) {
   // Header: 9 lines, so the vertices are lines 10-12 and the face line 13.
   test::expect_error(parse_ply(kAsciiTriangleHeader + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"), StatusCode::ParseError,
-               "ply: line 13: face index 3 out of range [0, 3)");
+                     "ply: line 13: face index 3 out of range [0, 3)");
   test::expect_error(parse_ply(kAsciiTriangleHeader + "0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n"), StatusCode::ParseError,
-               "ply: line 13: face index -1 out of range [0, 3)");
+                     "ply: line 13: face index -1 out of range [0, 3)");
   test::expect_error(parse_ply(kAsciiTriangleHeader + "0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n"), StatusCode::ParseError,
-               "ply: line 11: non-finite coordinate 'nan'");
+                     "ply: line 11: non-finite coordinate 'nan'");
   test::expect_error(parse_ply(kAsciiTriangleHeader + "0 0 0\n1 0 0\n0 -inf 0\n3 0 1 2\n"), StatusCode::ParseError,
-               "ply: line 12: non-finite coordinate '-inf'");
+                     "ply: line 12: non-finite coordinate '-inf'");
   test::expect_error(parse_ply(kAsciiTriangleHeader + "0 0 0\n1 0 0\n0 1 0\n2 0 1     \n"), StatusCode::ParseError,
-               "ply: line 13: face with 2 corners");
+                     "ply: line 13: face with 2 corners");
   test::expect_error(parse_ply(kAsciiTriangleHeader + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 2\n"), StatusCode::ParseError,
-               "ply: line 14: unexpected data '3' after the last element");
+                     "ply: line 14: unexpected data '3' after the last element");
   test::expect_error(parse_ply(kAsciiTriangleHeader + "0 0 0\n1 0 0 0\n0 1 0\n3 0 1 2\n"), StatusCode::ParseError,
-               "ply: line 11: unexpected value '0' at the end of a 'vertex' record");
+                     "ply: line 11: unexpected value '0' at the end of a 'vertex' record");
   test::expect_error(parse_ply(kAsciiTriangleHeader + "0 0 0\n1 0 0\n0 1 0\n          \n"), StatusCode::ParseError,
-               "ply: line 13: unexpected end of file in element 'face' (0 of 1 records)");
+                     "ply: line 13: unexpected end of file in element 'face' (0 of 1 records)");
   test::expect_error(parse_ply(kAsciiTriangleHeader + "0 0 0\n1 0\n" + std::string(30, ' ')), StatusCode::ParseError,
-               "ply: line 11: missing value for property 'z'");
+                     "ply: line 11: missing value for property 'z'");
   test::expect_error(parse_ply(kAsciiTriangleHeader + "0 0 0\n1,5 0 0\n0 1 0\n3 0 1 2\n"), StatusCode::ParseError,
-               "ply: line 11: invalid number '1,5'");
+                     "ply: line 11: invalid number '1,5'");
   test::expect_error(parse_ply(kAsciiTriangleHeader + "0 0 0\n1e999 0 0\n0 1 0\n3 0 1 2\n"), StatusCode::ParseError,
-               "ply: line 11: coordinate '1e999' out of range");
+                     "ply: line 11: coordinate '1e999' out of range");
   test::expect_error(parse_ply(kAsciiTriangleHeader + "0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n"), StatusCode::ParseError,
-               "ply: line 13: invalid face index '1.5'");
+                     "ply: line 13: invalid face index '1.5'");
 }
 
 TEST(PlyReader, RandomBytesAreRejected) {
