@@ -78,10 +78,13 @@ int run_remesh(RemeshArgs args) {
                 {"non_normal_fraction", fraction},
                 {"split_bowties", s.split_bowties},
                 {"folded_faces", s.folded_faces},
+                {"fit_vertices", s.fit_vertices},
+                {"fit_rms_offset_rel", s.fit_rms_offset / error->diag},
+                {"fit_max_offset_rel", s.fit_max_offset / error->diag},
                 {"rms_rel", error->rms_rel()},
                 {"max_rel", error->max_rel()},
                 {"psnr_db", json_number(error->psnr_db())},
-                {"seconds", {{"simplify", s.seconds_simplify}, {"refine", s.seconds_refine}, {"total", total},
+                {"seconds", {{"simplify", s.seconds_simplify}, {"refine", s.seconds_refine}, {"fit", s.seconds_fit}, {"total", total},
                              {"metric", metric_seconds}}}});
   return kExitOk;
 }

@@ -20,6 +20,10 @@ void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string
       ->capture_default_str();
   app.add_option("--max-vertices", options.max_vertices, prefix + "vertex budget (0: 1.49 x the input's vertices)")
       ->capture_default_str();
+  app.add_flag_function(
+      "--no-fit", [&options](std::int64_t) { options.fit = false; },
+      prefix + "keep every vertex where piercing put it (on the input): no least-squares normal offsets of the "
+               "free vertices");
   // The default is the caller's: remesh for nmc remesh, coding elsewhere.
   // `options` outlives the parse (it lives in the command's argument struct).
   app.add_option_function<std::string>(

@@ -15,7 +15,12 @@
 // the line through its Butterfly prediction along the frame normal (the very
 // functions of the wavelet transform) with the input, accepted when its
 // parameter lies inside the edge's two faces without folding them; else the
-// surface point at the parametric midpoint (a non-normal vertex).
+// surface point at the parametric midpoint (a non-normal vertex). Last,
+// the fit (src/remesh/normal_fit.h, RemeshOptions::fit) moves each interior
+// odd vertex along its frame normal to the least-squares offset against the
+// input, re-synthesizing the hierarchy so that every detail keeps its
+// tangential parts: the remesh stays a normal mesh, off the input by about
+// half the faces' sagitta.
 #pragma once
 
 #include <cstddef>
@@ -46,6 +51,7 @@ struct RemeshOptions {
   double max_error = 0;           // stop refining faces below this error (relative to the diagonal); 0: none
   std::size_t max_vertices = 0;   // vertex budget; 0: 1.49 x the input's referenced vertices
   bool pierce = true;             // false: every new vertex at its parametric midpoint (MAPS-style remesh)
+  bool fit = true;                // least-squares normal offsets (see above); false: vertices on the input
   bool quiet = true;              // progress on stderr
   Status validate() const;
 };
@@ -59,9 +65,12 @@ struct RemeshStats {
   std::size_t non_normal = 0;
   std::size_t split_bowties = 0;  // non-manifold vertices split
   std::size_t folded_faces = 0;   // children left folded in the parameter domain
+  // The fit: vertices it moved (0: no fit), and how far (absolute, from the pierced positions).
+  std::size_t fit_vertices = 0;
+  double fit_rms_offset = 0, fit_max_offset = 0;
   // Wall seconds: the chosen base's simplification, and the rest of the stage
   // (refinement, and every other candidate remesh and its measurement).
-  double seconds_simplify = 0, seconds_refine = 0;
+  double seconds_simplify = 0, seconds_refine = 0, seconds_fit = 0;
 };
 
 struct SemiRegularSurface;  // src/mesh/nrm_format.h

@@ -32,6 +32,7 @@
 #include "metric/distance.h"
 #include "metric/point_triangle.h"
 #include "nmc/metric.h"
+#include "remesh/normal_fit.h"
 #include "remesh/simplify.h"
 #include "wavelet/stencil.h"
 
@@ -1042,6 +1043,19 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
     }
     // The stage's wall time, every candidate included.
     best->stats.seconds_refine = elapsed(start) - best->stats.seconds_simplify;
+    if (options.fit) {
+      const auto fit_start = std::chrono::steady_clock::now();
+      if (!options.quiet) std::fprintf(stderr, "nmc: remesh: fit\n");
+      // After the choice of base: the candidates are compared as pierced and
+      // only the kept one is fitted (0.6 s on the bunny; fitting every
+      // candidate could change the choice, not measured).
+      NMC_ASSIGN_OR_RETURN(NormalFitStats fit,
+                           fit_normal_offsets(clean.mesh, best->surface->mesh, best->surface->positions));
+      best->stats.fit_vertices = fit.moved_vertices;
+      best->stats.fit_rms_offset = fit.rms_offset;
+      best->stats.fit_max_offset = fit.max_offset;
+      best->stats.seconds_fit = elapsed(fit_start);
+    }
     return std::move(*best);
   } catch (const std::bad_alloc&) {
     return resource_limit("remesh: out of memory");

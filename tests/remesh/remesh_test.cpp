@@ -220,34 +220,47 @@ TEST(NormalRemesh, RemeshBaseChoiceIsAtLeastAsCloseAsTheCodingChoice) {
 }
 
 // Pierced vertices lie on the input and have purely normal Butterfly details.
+// The fit (RemeshOptions::fit) then moves them off the input along their
+// frame normals, and the details stay purely normal.
 TEST(NormalRemesh, PiercedVerticesAreOnTheSurfaceWithNormalDetails) {
-  for (const char* name : {"icosphere", "torus", "cylinder"}) {
-    SCOPED_TRACE(name);
-    TriangleMesh input;
-    for (Shape& s : shapes())
-      if (std::string(s.name) == name) input = s.mesh;
-    RemeshOptions options;
-    options.levels = 4;
-    Result<RemeshResult> r = normal_remesh(input, options);
-    ASSERT_TRUE(r.ok()) << r.status().message();
-    const SemiRegularSurface& surface = *r->surface;
-    const double diag = referenced_bounding_box(input).diagonal();
-    WaveletCoefficients c = forward_transform(surface.mesh, surface.positions, WaveletTransform::Butterfly).value();
-    const std::size_t nb = surface.mesh.num_base_vertices();
-    std::size_t normal = 0;
-    for (std::size_t v = nb; v < surface.positions.size(); ++v) {
-      if (r->non_normal[v]) continue;
-      ++normal;
-      const Vec3d d = c.details[v - nb];
-      ASSERT_LE(std::hypot(d.y, d.z), 1e-12 * diag) << "vertex " << v;
-      double best = std::numeric_limits<double>::infinity();
-      for (const Triangle& t : input.triangles)
-        best = std::min(best, detail::point_triangle_squared_distance(surface.positions[v], input.positions[t[0]],
-                                                                      input.positions[t[1]], input.positions[t[2]]));
-      ASSERT_LE(std::sqrt(best), 1e-9 * diag) << "vertex " << v;
+  for (const char* name : {"icosphere", "torus", "cylinder"})
+    for (bool fit : {false, true}) {
+      SCOPED_TRACE(std::string(name) + (fit ? ", fitted" : ", pierced"));
+      TriangleMesh input;
+      for (Shape& s : shapes())
+        if (std::string(s.name) == name) input = s.mesh;
+      RemeshOptions options;
+      options.levels = 4;
+      options.fit = fit;
+      Result<RemeshResult> r = normal_remesh(input, options);
+      ASSERT_TRUE(r.ok()) << r.status().message();
+      const SemiRegularSurface& surface = *r->surface;
+      const double diag = referenced_bounding_box(input).diagonal();
+      WaveletCoefficients c = forward_transform(surface.mesh, surface.positions, WaveletTransform::Butterfly).value();
+      const std::size_t nb = surface.mesh.num_base_vertices();
+      std::size_t normal = 0, off_surface = 0;
+      for (std::size_t v = nb; v < surface.positions.size(); ++v) {
+        if (r->non_normal[v]) continue;
+        ++normal;
+        const Vec3d d = c.details[v - nb];
+        ASSERT_LE(std::hypot(d.y, d.z), 1e-12 * diag) << "vertex " << v;
+        double best = std::numeric_limits<double>::infinity();
+        for (const Triangle& t : input.triangles)
+          best = std::min(best, detail::point_triangle_squared_distance(surface.positions[v], input.positions[t[0]],
+                                                                        input.positions[t[1]], input.positions[t[2]]));
+        if (!fit) {
+          ASSERT_LE(std::sqrt(best), 1e-9 * diag) << "vertex " << v;
+        }
+        off_surface += std::sqrt(best) > 1e-9 * diag;
+      }
+      EXPECT_GT(normal, 100u);
+      // The fit moves most of them (not the boundary's, which stay on the
+      // input's boundary curve).
+      if (fit) {
+        EXPECT_GT(off_surface, normal / 2);
+      }
+      EXPECT_EQ(r->stats.fit_vertices > 0, fit);
     }
-    EXPECT_GT(normal, 100u);
-  }
 }
 
 // Parametric midpoints that fall in a chart hole around a base vertex were

@@ -1,0 +1,191 @@
+// Least-squares normal offsets of a normal remesh; see normal_fit.h for the
+// method.
+//
+// This work is based on: Hoppe, DeRose, Duchamp, McDonald, Stuetzle, "Mesh
+// Optimization" (1993) — fitting a mesh to a surface by alternating
+// nearest-point projection and linear least squares; Guskov, Vidimče,
+// Sweldens, Schröder, "Normal Meshes" (2000) — one scalar per vertex.
+#include "remesh/normal_fit.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <future>
+#include <memory>
+
+#include "metric/distance.h"
+#include "wavelet/stencil.h"
+
+namespace nmc {
+namespace {
+
+// Sample points per face: the centroids of the 16 sub-triangles of the
+// face's 4 x 4 subdivision that point the face's way (10 points, none on an
+// edge or a corner, weights equal): a lattice fine enough to see the
+// chord's bulge and the input's creases inside a leaf face.
+constexpr int kLattice = 4;
+constexpr double kDamping = 0.5;
+constexpr double kMaxStepRatio = 0.25;  // × the mean incident edge, per iteration
+constexpr double kFarSample = 2.0;  // × the face's longest edge: another sheet
+// Fixed chunks of the face list (the result is the same for any thread count).
+constexpr std::size_t kChunks = 8;
+
+std::vector<std::array<double, 3>> lattice_samples() {
+  std::vector<std::array<double, 3>> out;
+  for (int i = 0; i < kLattice; ++i)
+    for (int j = 0; i + j < kLattice; ++j) {
+      const double b0 = (i + 1.0 / 3.0) / kLattice, b1 = (j + 1.0 / 3.0) / kLattice;
+      out.push_back({b0, b1, 1.0 - b0 - b1});
+    }
+  return out;
+}
+
+}  // namespace
+
+std::vector<char> movable_vertices(const SemiRegularMesh& mesh) {
+  const std::size_t nv = mesh.num_vertices(), nb = mesh.num_base_vertices();
+  std::vector<char> out(nv, 0);
+  for (std::size_t v = nb; v < nv; ++v) out[v] = !mesh.is_boundary_vertex(static_cast<std::uint32_t>(v));
+  return out;
+}
+
+Result<NormalFitStats> fit_normal_offsets(const TriangleMesh& input, const SemiRegularMesh& mesh,
+                                          std::vector<Vec3d>& positions, const NormalFitOptions& options) {
+  NormalFitStats stats;
+  const std::vector<char> movable = movable_vertices(mesh);
+  for (char m : movable) stats.moved_vertices += m != 0;
+  if (options.iterations <= 0 || stats.moved_vertices == 0) return stats;
+  const std::size_t nv = positions.size(), nb = mesh.num_base_vertices();
+
+  // Nearest-point queries want coordinates within [-1, 1]: scale by a power
+  // of two (exact), as the metric does.
+  double extent = 0;
+  for (const Vec3d& p : input.positions) extent = std::max({extent, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+  const double scale = extent > 0 ? std::ldexp(1.0, -std::ilogb(extent) - 1) : 1.0;
+  TriangleMesh scaled = input;
+  for (Vec3d& p : scaled.positions) p = scale * p;
+  NMC_ASSIGN_OR_RETURN(std::unique_ptr<detail::NearestTriangleQuery> query,
+                       detail::NearestTriangleQuery::build(scaled, std::max(1u, options.threads)));
+  scaled = TriangleMesh{};
+
+  // Vertices in id order are coarse to fine (canonical hierarchy), so one
+  // forward sweep re-synthesizes them. The local details, the frame normals
+  // and the offset bounds are taken at the start.
+  std::vector<std::uint32_t> order(nv - nb);
+  for (std::size_t v = nb; v < nv; ++v) order[v - nb] = static_cast<std::uint32_t>(v);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return mesh.birth_level(a) < mesh.birth_level(b); });
+  Stencil scratch;
+  std::vector<Vec3d> local(nv), normal(nv);
+  for (std::uint32_t v : order) {
+    const int level = mesh.birth_level(v) - 1;
+    const EdgeRef e = mesh.parent_edge(v);
+    const Frame frame = local_frame(mesh, level, e, positions);
+    local[v] = frame.to_local(positions[v] - butterfly_predict(mesh, level, e, positions, scratch));
+    normal[v] = frame.n;
+  }
+  const std::vector<Vec3d> start(positions);
+  const std::vector<Triangle> leaves = mesh.extract(std::span<const Vec3d>(positions)).triangles;
+  std::vector<double> bound(nv, 0), edges(nv, 0);
+  for (const Triangle& t : leaves)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = t[k], b = t[(k + 1) % 3];
+      const double length = norm(positions[b] - positions[a]);
+      bound[a] += length;
+      bound[b] += length;
+      edges[a] += 1;
+      edges[b] += 1;
+    }
+  for (std::size_t v = 0; v < nv; ++v) bound[v] = edges[v] > 0 ? kMaxStepRatio * bound[v] / edges[v] : 0;
+  std::vector<Triangle> faces;
+  for (const Triangle& t : leaves)
+    if (movable[t[0]] || movable[t[1]] || movable[t[2]]) faces.push_back(t);
+
+  const std::vector<std::array<double, 3>> samples = lattice_samples();
+  struct Sums {
+    std::vector<double> num, den;
+  };
+  auto accumulate = [&](std::size_t begin, std::size_t end, Sums& out) {
+    out.num.assign(nv, 0);
+    out.den.assign(nv, 0);
+    std::uint32_t hint = kNoIndex;
+    for (std::size_t i = begin; i < end; ++i) {
+      const Triangle& t = faces[i];
+      const Vec3d p[3] = {positions[t[0]], positions[t[1]], positions[t[2]]};
+      const double area = 0.5 * norm(cross(p[1] - p[0], p[2] - p[0]));
+      if (!(area > 0)) continue;
+      const double longest2 =
+          std::max({squared_norm(p[1] - p[0]), squared_norm(p[2] - p[1]), squared_norm(p[0] - p[2])});
+      for (const auto& b : samples) {
+        const Vec3d x = b[0] * p[0] + b[1] * p[1] + b[2] * p[2];
+        const Vec3d e = query->closest_point(scale * x, hint) / scale - x;
+        if (squared_norm(e) > kFarSample * kFarSample * longest2) continue;
+        for (int k = 0; k < 3; ++k) {
+          if (!movable[t[k]]) continue;
+          out.num[t[k]] += area * b[k] * dot(e, normal[t[k]]);
+          out.den[t[k]] += area * b[k] * b[k];
+        }
+      }
+    }
+  };
+
+  std::vector<Sums> sums(kChunks);
+  std::vector<Vec3d> target(nv);
+  for (int iteration = 0; iteration < options.iterations; ++iteration) {
+    // Chunks run `threads` at a time, each one sequentially with its own
+    // hint (a hint never changes a query's answer).
+    const std::size_t per_chunk = (faces.size() + kChunks - 1) / kChunks;
+    for (std::size_t c = 0; c < kChunks;) {
+      std::vector<std::future<void>> running;
+      for (unsigned w = 1; w < std::max(1u, options.threads) && c + w < kChunks; ++w) {
+        const std::size_t chunk = c + w;
+        running.push_back(std::async(std::launch::async, [&, chunk] {
+          accumulate(std::min(faces.size(), chunk * per_chunk), std::min(faces.size(), (chunk + 1) * per_chunk),
+                     sums[chunk]);
+        }));
+      }
+      accumulate(std::min(faces.size(), c * per_chunk), std::min(faces.size(), (c + 1) * per_chunk), sums[c]);
+      for (auto& r : running) r.get();
+      c += 1 + running.size();
+    }
+    // The nodal step: each vertex where its own faces want it, along its
+    // frame normal ...
+    for (std::size_t v = 0; v < nv; ++v) {
+      target[v] = positions[v];
+      if (!movable[v]) continue;
+      double num = 0, den = 0;
+      for (const Sums& s : sums) {
+        num += s.num[v];
+        den += s.den[v];
+      }
+      if (den > 0) target[v] += std::clamp(kDamping * num / den, -bound[v], bound[v]) * normal[v];
+    }
+    // ... then the nearest normal mesh, coarse to fine: each vertex on the
+    // line through its new prediction along its new frame normal (the
+    // normal coordinate of its target), its tangential details unchanged
+    // (zero for a pierced vertex). Base and boundary vertices keep their
+    // places (on the input's boundary curve).
+    for (std::uint32_t v : order) {
+      if (!movable[v]) continue;
+      const int level = mesh.birth_level(v) - 1;
+      const EdgeRef e = mesh.parent_edge(v);
+      const Frame frame = local_frame(mesh, level, e, positions);
+      const Vec3d s = butterfly_predict(mesh, level, e, positions, scratch);
+      local[v].x = dot(target[v] - s, frame.n);
+      positions[v] = s + frame.to_global(local[v]);
+      normal[v] = frame.n;
+    }
+  }
+  double sum2 = 0;
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (!movable[v]) continue;
+    const double d2 = squared_norm(positions[v] - start[v]);
+    sum2 += d2;
+    stats.max_offset = std::max(stats.max_offset, std::sqrt(d2));
+  }
+  stats.rms_offset = std::sqrt(sum2 / static_cast<double>(stats.moved_vertices));
+  return stats;
+}
+
+}  // namespace nmc
