@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The remesh table of docs/RESULTS.md: nmc remesh on every shared mesh and on
 # the generated molecule, with the remesh's topology checked against the
-# input's. Usage: scripts/remesh-table.sh [NMC_BINARY] [MESH_DIR]
+# input's, and its flipped faces counted (flip: faces turned more than 90°
+# from the input's nearest triangle). Usage: scripts/remesh-table.sh [NMC_BINARY] [MESH_DIR]
 set -euo pipefail
 nmc=${1:-build/bin/nmc}
 dir=${2:-../shared/data/meshes}
@@ -12,7 +13,7 @@ meshes=("$tmp/molecule.ply")
 for m in dinosaur skull venus horse bunny feline fertility rocker-arm armadillo-43k nefertiti fandisk max-planck-5k igea ogre; do
   [[ -f "$dir/$m.off" ]] && meshes+=("$dir/$m.off")
 done
-printf "%-14s %7s %5s %3s %7s %6s %7s %8s %9s %7s %-22s\n" mesh V_in base J V_out ratio nonnorm nonnorm% rms_rel psnr_dB "topology (in -> out)"
+printf "%-14s %7s %5s %3s %7s %6s %7s %8s %9s %7s %4s %-22s\n" mesh V_in base J V_out ratio nonnorm nonnorm% rms_rel psnr_dB flip "topology (in -> out)"
 for m in "${meshes[@]}"; do
   name=$(basename "${m%.*}")
   if ! "$nmc" remesh -q --json "$m" -o "$tmp/$name.ply" > "$tmp/$name.json" 2> "$tmp/$name.err"; then
@@ -29,7 +30,7 @@ ok = (i['genus'], i['boundary_loops'], i['components']) == (o['genus'], o['bound
      and o['non_manifold_edges'] == 0 and o['non_manifold_vertices'] == 0
 print(f"{name:<14} {r['input_vertices']:>7} {r['base_vertices']:>5} {r['levels']:>3} {r['vertices']:>7} "
       f"{r['vertices']/r['input_vertices']:>6.2f} {r['non_normal']:>7} {100*r['non_normal_fraction']:>8.2f} "
-      f"{r['rms_rel']:>9.2e} {r['psnr_db']:>7.2f} {topo(i)} -> {topo(o)} {'ok' if ok else 'MISMATCH'} "
+      f"{r['rms_rel']:>9.2e} {r['psnr_db']:>7.2f} {r['flipped_faces']:>4} {topo(i)} -> {topo(o)} {'ok' if ok else 'MISMATCH'} "
       f"({r['seconds']['total']:.1f} s)")
 PY
 done

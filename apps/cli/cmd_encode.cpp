@@ -188,6 +188,7 @@ int run_encode(const EncodeArgs& args, bool target_given) {
                      {"non_normal_fraction", odd > 0 ? static_cast<double>(s.non_normal) / odd : 0.0},
                      {"split_bowties", s.split_bowties},
                      {"folded_faces", s.folded_faces},
+                     {"flipped_faces", s.flipped_faces},
                      {"fit_vertices", s.fit_vertices},
                      {"seconds", {{"simplify", s.seconds_simplify}, {"refine", s.seconds_refine}, {"fit", s.seconds_fit}}}};
     surface = remeshed->surface;

@@ -65,6 +65,9 @@ struct RemeshStats {
   std::size_t non_normal = 0;
   std::size_t split_bowties = 0;  // non-manifold vertices split
   std::size_t folded_faces = 0;   // children left folded in the parameter domain
+  // Remesh faces turned more than 90° from the input's (smoothed) normal at
+  // the nearest input point (none expected).
+  std::size_t flipped_faces = 0;
   // The fit: vertices it moved (0: no fit), and how far (absolute, from the pierced positions).
   std::size_t fit_vertices = 0;
   double fit_rms_offset = 0, fit_max_offset = 0;

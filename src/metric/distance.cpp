@@ -61,6 +61,7 @@ std::uint32_t morton_code(Vec3d p) {
 
 struct NearestTriangleQuery::Impl {
   std::vector<PackedTriangle> packed;
+  std::vector<std::uint32_t> order;  // packed index -> the mesh's triangle index
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   ~Impl() {
@@ -175,6 +176,7 @@ Result<std::unique_ptr<NearestTriangleQuery>> NearestTriangleQuery::build(const 
     if (len > 0 && len >= 1e-3 * norm(p.b - p.a) * norm(p.c - p.a)) p.unit_normal = n / len;
     impl->packed.push_back(p);
   }
+  impl->order = std::move(order);
   rtcCommitGeometry(geometry);
   impl->scene = rtcNewScene(impl->device);
   if (!impl->scene) {
@@ -209,6 +211,10 @@ double NearestTriangleQuery::squared_distance(Vec3d p, std::uint32_t& hint) cons
   rtcPointQuery(impl_->scene, &query, &context, point_query_callback, &state);
   hint = state.best_triangle;
   return state.best_d2;
+}
+
+std::uint32_t NearestTriangleQuery::mesh_triangle(std::uint32_t hint) const {
+  return hint < impl_->order.size() ? impl_->order[hint] : kNoTriangle;
 }
 
 Vec3d NearestTriangleQuery::closest_point(Vec3d p, std::uint32_t& hint) const {

@@ -50,6 +50,10 @@ class NearestTriangleQuery {
   // empty mesh). Where several triangles are equally near, which one's point
   // is returned may depend on the hint.
   Vec3d closest_point(Vec3d p, std::uint32_t& hint) const;
+  // The mesh's own index of the triangle a hint names (as a query leaves it),
+  // or kNoTriangle for a hint out of range.
+  static constexpr std::uint32_t kNoTriangle = 0xffffffffu;
+  std::uint32_t mesh_triangle(std::uint32_t hint) const;
 
  private:
   struct Impl;

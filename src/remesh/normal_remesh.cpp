@@ -877,6 +877,42 @@ Status RemeshOptions::validate() const {
 
 namespace {
 
+// Remesh faces whose normal makes more than 90° with the input's surface
+// normal at the input point nearest their centroid (the remesh must have
+// none). The input's normal there is the interpolation of its area-weighted
+// vertex normals over the nearest triangle: a scan's own tiny folds (the
+// bunny has some) would otherwise count. Zero-area faces do not count.
+Result<std::size_t> count_flipped_faces(const TriangleMesh& input, const TriangleMesh& remesh) {
+  double extent = 0;
+  for (const Vec3d& p : input.positions) extent = std::max({extent, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+  const double scale = extent > 0 ? std::ldexp(1.0, -std::ilogb(extent) - 1) : 1.0;
+  TriangleMesh scaled = input;
+  for (Vec3d& p : scaled.positions) p = scale * p;
+  NMC_ASSIGN_OR_RETURN(std::unique_ptr<detail::NearestTriangleQuery> query,
+                       detail::NearestTriangleQuery::build(scaled, 1));
+  std::vector<Vec3d> vertex_normal(input.positions.size(), Vec3d{0, 0, 0});
+  for (const Triangle& u : input.triangles) {
+    const Vec3d m = cross(input.positions[u[1]] - input.positions[u[0]], input.positions[u[2]] - input.positions[u[0]]);
+    for (std::uint32_t k : u) vertex_normal[k] += m;
+  }
+  std::size_t flipped = 0;
+  std::uint32_t hint = kNoIndex;
+  for (const Triangle& t : remesh.triangles) {
+    const Vec3d a = remesh.positions[t[0]], b = remesh.positions[t[1]], c = remesh.positions[t[2]];
+    const Vec3d n = cross(b - a, c - a);
+    const Vec3d q = query->closest_point(scale * ((a + b + c) / 3.0), hint) / scale;
+    const std::uint32_t tri = query->mesh_triangle(hint);
+    if (tri == detail::NearestTriangleQuery::kNoTriangle) continue;
+    const Triangle& u = input.triangles[tri];
+    const Vec3d p0 = input.positions[u[0]], p1 = input.positions[u[1]], p2 = input.positions[u[2]];
+    // Barycentric weights of q (on the triangle) by unsigned sub-areas.
+    const double w0 = norm(cross(p1 - q, p2 - q)), w1 = norm(cross(p2 - q, p0 - q)), w2 = norm(cross(p0 - q, p1 - q));
+    const Vec3d m = w0 * vertex_normal[u[0]] + w1 * vertex_normal[u[1]] + w2 * vertex_normal[u[2]];
+    flipped += dot(n, m) < 0;
+  }
+  return flipped;
+}
+
 // One remesh with a given base size (0: the simplifier's default).
 Result<RemeshResult> remesh_with_base(const TriangleMesh& input, const CleanMesh& clean, const RemeshOptions& options,
                                       std::size_t base_vertices, bool relax) {
@@ -1056,6 +1092,8 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
       best->stats.fit_max_offset = fit.max_offset;
       best->stats.seconds_fit = elapsed(fit_start);
     }
+    NMC_ASSIGN_OR_RETURN(best->stats.flipped_faces,
+                         count_flipped_faces(clean.mesh, best->surface->mesh.extract(best->surface->positions)));
     return std::move(*best);
   } catch (const std::bad_alloc&) {
     return resource_limit("remesh: out of memory");
