@@ -2,10 +2,13 @@
 # The remesh table of docs/RESULTS.md: nmc remesh on every shared mesh and on
 # the generated molecule, with the remesh's topology checked against the
 # input's, and its flipped faces counted (flip: faces turned more than 90°
-# from the input's nearest triangle). Usage: scripts/remesh-table.sh [NMC_BINARY] [MESH_DIR]
+# from the input's smoothed normal at the nearest point).
+# Usage: scripts/remesh-table.sh [NMC_BINARY] [MESH_DIR] [REMESH OPTIONS...]
+# (e.g. --no-fit: the pierced remesh, every vertex on the input).
 set -euo pipefail
 nmc=${1:-build/bin/nmc}
 dir=${2:-../shared/data/meshes}
+shift $(( $# < 2 ? $# : 2 ))
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 "$nmc" generate molecule -q -o "$tmp/molecule.ply"
@@ -16,7 +19,7 @@ done
 printf "%-14s %7s %5s %3s %7s %6s %7s %8s %9s %7s %4s %-22s\n" mesh V_in base J V_out ratio nonnorm nonnorm% rms_rel psnr_dB flip "topology (in -> out)"
 for m in "${meshes[@]}"; do
   name=$(basename "${m%.*}")
-  if ! "$nmc" remesh -q --json "$m" -o "$tmp/$name.ply" > "$tmp/$name.json" 2> "$tmp/$name.err"; then
+  if ! "$nmc" remesh -q --json "$@" "$m" -o "$tmp/$name.ply" > "$tmp/$name.json" 2> "$tmp/$name.err"; then
     printf "%-14s failed: %s\n" "$name" "$(head -c 200 "$tmp/$name.err")"
     continue
   fi

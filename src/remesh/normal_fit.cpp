@@ -28,6 +28,8 @@ constexpr int kLattice = 4;
 constexpr double kDamping = 0.5;
 constexpr double kMaxStepRatio = 0.25;  // × the mean incident edge, per iteration
 constexpr double kFarSample = 2.0;  // × the face's longest edge: another sheet
+// Re-syntheses per iteration when a step turned a face over.
+constexpr int kGuardAttempts = 4;
 // Fixed chunks of the face list (the result is the same for any thread count).
 constexpr std::size_t kChunks = 8;
 
@@ -130,8 +132,40 @@ Result<NormalFitStats> fit_normal_offsets(const TriangleMesh& input, const SemiR
     }
   };
 
+  // The input's (smoothed) normal near each face, for the guard: the
+  // area-weighted vertex normals interpolated at the input point nearest the
+  // face's centroid (remesh.h's flipped_faces measure).
+  std::vector<Vec3d> vertex_normal(input.positions.size(), Vec3d{0, 0, 0});
+  for (const Triangle& u : input.triangles) {
+    const Vec3d m = cross(input.positions[u[1]] - input.positions[u[0]], input.positions[u[2]] - input.positions[u[0]]);
+    for (std::uint32_t k : u) vertex_normal[k] += m;
+  }
+  auto face_normal = [&](const Triangle& t) {
+    return cross(positions[t[1]] - positions[t[0]], positions[t[2]] - positions[t[0]]);
+  };
+  std::vector<Vec3d> surface_normal(faces.size(), Vec3d{0, 0, 0});
+  {
+    std::uint32_t hint = kNoIndex;
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+      const Triangle& t = faces[i];
+      const Vec3d c = (positions[t[0]] + positions[t[1]] + positions[t[2]]) / 3.0;
+      const Vec3d q = query->closest_point(scale * c, hint) / scale;
+      const std::uint32_t tri = query->mesh_triangle(hint);
+      if (tri == detail::NearestTriangleQuery::kNoTriangle) continue;
+      const Triangle& u = input.triangles[tri];
+      const Vec3d p0 = input.positions[u[0]], p1 = input.positions[u[1]], p2 = input.positions[u[2]];
+      const double w0 = norm(cross(p1 - q, p2 - q)), w1 = norm(cross(p2 - q, p0 - q)), w2 = norm(cross(p0 - q, p1 - q));
+      surface_normal[i] = w0 * vertex_normal[u[0]] + w1 * vertex_normal[u[1]] + w2 * vertex_normal[u[2]];
+      // A face already turned over before the fit (a fold of the remesh's
+      // own) is judged against its own start instead.
+      if (dot(face_normal(t), surface_normal[i]) < 0) surface_normal[i] = face_normal(t);
+    }
+  }
+  std::vector<char> frozen(nv, 0);
+
   std::vector<Sums> sums(kChunks);
-  std::vector<Vec3d> target(nv);
+  std::vector<double> step(nv, 0);
+  std::vector<Vec3d> previous, previous_normal;
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     // Chunks run `threads` at a time, each one sequentially with its own
     // hint (a hint never changes a query's answer).
@@ -150,31 +184,47 @@ Result<NormalFitStats> fit_normal_offsets(const TriangleMesh& input, const SemiR
       c += 1 + running.size();
     }
     // The nodal step: each vertex where its own faces want it, along its
-    // frame normal ...
+    // frame normal.
     for (std::size_t v = 0; v < nv; ++v) {
-      target[v] = positions[v];
+      step[v] = 0;
       if (!movable[v]) continue;
       double num = 0, den = 0;
       for (const Sums& s : sums) {
         num += s.num[v];
         den += s.den[v];
       }
-      if (den > 0) target[v] += std::clamp(kDamping * num / den, -bound[v], bound[v]) * normal[v];
+      if (den > 0) step[v] = std::clamp(kDamping * num / den, -bound[v], bound[v]);
     }
-    // ... then the nearest normal mesh, coarse to fine: each vertex on the
-    // line through its new prediction along its new frame normal (the
-    // normal coordinate of its target), its tangential details unchanged
-    // (zero for a pierced vertex). Base and boundary vertices keep their
-    // places (on the input's boundary curve).
-    for (std::uint32_t v : order) {
-      if (!movable[v]) continue;
-      const int level = mesh.birth_level(v) - 1;
-      const EdgeRef e = mesh.parent_edge(v);
-      const Frame frame = local_frame(mesh, level, e, positions);
-      const Vec3d s = butterfly_predict(mesh, level, e, positions, scratch);
-      local[v].x = dot(target[v] - s, frame.n);
-      positions[v] = s + frame.to_global(local[v]);
-      normal[v] = frame.n;
+    previous = positions;
+    previous_normal = normal;
+    for (int attempt = 0; attempt < kGuardAttempts; ++attempt) {
+      // The nearest normal mesh, coarse to fine: each vertex on the line
+      // through its new prediction along its new frame normal, at the
+      // normal coordinate of its target, its tangential details unchanged
+      // (zero for a pierced vertex). Base and boundary vertices stay.
+      for (std::uint32_t v : order) {
+        if (!movable[v]) continue;
+        const int level = mesh.birth_level(v) - 1;
+        const EdgeRef e = mesh.parent_edge(v);
+        const Frame frame = local_frame(mesh, level, e, positions);
+        const Vec3d s = butterfly_predict(mesh, level, e, positions, scratch);
+        const Vec3d target = previous[v] + (frozen[v] ? 0.0 : step[v]) * previous_normal[v];
+        local[v].x = dot(target - s, frame.n);
+        positions[v] = s + frame.to_global(local[v]);
+        normal[v] = frame.n;
+      }
+      std::size_t newly_frozen = 0;
+      for (std::size_t i = 0; i < faces.size(); ++i) {
+        const Triangle& t = faces[i];
+        if (dot(face_normal(t), surface_normal[i]) >= 0) continue;
+        for (std::uint32_t u : t)
+          if (movable[u] && !frozen[u]) {
+            frozen[u] = 1;
+            ++newly_frozen;
+          }
+      }
+      stats.frozen_vertices += newly_frozen;
+      if (newly_frozen == 0) break;
     }
   }
   double sum2 = 0;

@@ -25,6 +25,12 @@
 //    tangential detail coordinates unchanged. So every detail keeps its
 //    tangential parts (a pierced vertex's stay zero: one scalar per vertex),
 //    whatever the coarser vertices did.
+// 3. Guard. A face that the synthesis turned over (more than 90° from the
+//    input's smoothed normal near it, or from its own pre-fit normal if it
+//    was turned over before: a thin face whose corners move apart along
+//    different normals) freezes its corners: their steps are dropped from
+//    then on and the synthesis runs again (up to kGuardAttempts times per
+//    iteration).
 // Base vertices (the scale coefficients) and boundary vertices (which lie on
 // the input's boundary curve, a strip the face samples do not see) keep
 // their positions.
@@ -50,6 +56,7 @@ struct NormalFitOptions {
 struct NormalFitStats {
   std::size_t moved_vertices = 0;         // vertices the fit may move
   double rms_offset = 0, max_offset = 0;  // absolute moves, over those vertices
+  std::size_t frozen_vertices = 0;        // stopped because a step turned a face over
 };
 
 // 1 for each vertex of `mesh` that the fit moves (interior odd vertices), else 0.
