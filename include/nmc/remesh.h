@@ -20,7 +20,7 @@
 // odd vertex along its frame normal to the least-squares offset against the
 // input, re-synthesizing the hierarchy so that every detail keeps its
 // tangential parts: the remesh stays a normal mesh, off the input by about
-// half the faces' sagitta.
+// half the faces' sagitta. The fit is kept only if it measures closer.
 #pragma once
 
 #include <cstddef>
@@ -68,7 +68,8 @@ struct RemeshStats {
   // Remesh faces turned more than 90° from the input's (smoothed) normal at
   // the nearest input point (none expected).
   std::size_t flipped_faces = 0;
-  // The fit: vertices it moved (0: no fit), and how far (absolute, from the pierced positions).
+  // The fit: vertices it moved (0: no fit, or not kept because it did not
+  // measure closer), and how far (absolute, from the pierced positions).
   std::size_t fit_vertices = 0;
   double fit_rms_offset = 0, fit_max_offset = 0;
   // Wall seconds: the chosen base's simplification, and the rest of the stage
