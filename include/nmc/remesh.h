@@ -51,7 +51,7 @@ struct RemeshOptions {
   double max_error = 0;           // stop refining faces below this error (relative to the diagonal); 0: none
   std::size_t max_vertices = 0;   // vertex budget; 0: 1.49 x the input's referenced vertices
   bool pierce = true;             // false: every new vertex at its parametric midpoint (MAPS-style remesh)
-  bool fit = true;                // least-squares normal offsets (see above); false: vertices on the input
+  bool fit = true;                // least-squares normal offsets (see above; with pierce only); false: vertices on the input
   bool quiet = true;              // progress on stderr
   Status validate() const;
 };

@@ -1079,7 +1079,9 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
     }
     // The stage's wall time, every candidate included.
     best->stats.seconds_refine = elapsed(start) - best->stats.seconds_simplify;
-    if (options.fit) {
+    // A parametric remesh (pierce off) keeps every vertex at its parametric
+    // midpoint on the surface, as the MAPS remeshes it stands for.
+    if (options.fit && options.pierce) {
       const auto fit_start = std::chrono::steady_clock::now();
       if (!options.quiet) std::fprintf(stderr, "nmc: remesh: fit\n");
       // After the choice of base: the candidates are compared as pierced and
