@@ -202,8 +202,10 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   ASSERT_FALSE(j.is_discarded());
   EXPECT_EQ(j["base_choice"], "remesh");  // nmc remesh's default
   for (const char* key : {"base_vertices", "base_relaxed", "levels", "vertices", "faces", "non_normal",
-                          "non_normal_fraction", "rms_rel", "max_rel", "psnr_db", "seconds"})
+                          "non_normal_fraction", "rms_rel", "max_rel", "psnr_db", "seconds", "fit_vertices",
+                          "fit_rms_offset_rel", "fit_max_offset_rel", "flipped_faces"})
     EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j["seconds"].contains("fit"));
   const int input_vertices = j["input_vertices"].get<int>();
   EXPECT_GE(j["vertices"].get<int>(), input_vertices * 7 / 10);  // about as many as the input
   EXPECT_LE(j["vertices"].get<int>(), input_vertices * 3 / 2);
@@ -212,6 +214,18 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   // before the sliver fix and the base relaxation 63.3 dB and 32 %.
   EXPECT_GT(j["psnr_db"].get<double>(), 67.0);
   EXPECT_LT(j["non_normal_fraction"].get<double>(), 0.07);
+  // The normal fit against the pierced remesh (--no-fit): measured (Release,
+  // 2026-12-17) 71.38 against 69.17 dB, 7,444 vertices moved, 82 and 81
+  // flipped faces of ~15K (folds of the parameterization, RESULTS §3).
+  nlohmann::json pierced =
+      run_json("remesh -q --json --no-fit --metric-samples 20000 --base-vertices 92 " + in + " -o " + dir + "/p.ply");
+  ASSERT_FALSE(pierced.is_discarded());
+  EXPECT_EQ(pierced["fit_vertices"].get<int>(), 0);
+  EXPECT_GT(j["fit_vertices"].get<int>(), j["vertices"].get<int>() / 2);
+  EXPECT_GE(j["psnr_db"].get<double>(), pierced["psnr_db"].get<double>() + 1.0);
+  EXPECT_EQ(j["non_normal"], pierced["non_normal"]);  // the fit keeps every detail's tangential parts
+  EXPECT_LE(j["flipped_faces"].get<double>(), 0.01 * j["faces"].get<double>());
+  EXPECT_LE(j["flipped_faces"].get<int>(), pierced["flipped_faces"].get<int>() + 5);
   nlohmann::json info = run_json("info --json " + dir + "/m.nrm");
   EXPECT_EQ(info["genus"].get<int>(), 1);
   EXPECT_EQ(info["vertices"].get<int>(), j["vertices"].get<int>());
