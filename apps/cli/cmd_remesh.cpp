@@ -78,7 +78,7 @@ int run_remesh(RemeshArgs args) {
                 {"non_normal_fraction", fraction},
                 {"split_bowties", s.split_bowties},
                 {"folded_faces", s.folded_faces},
-                     {"flipped_faces", s.flipped_faces},
+                {"flipped_faces", s.flipped_faces},
                 {"fit_vertices", s.fit_vertices},
                 {"fit_rms_offset_rel", s.fit_rms_offset / error->diag},
                 {"fit_max_offset_rel", s.fit_max_offset / error->diag},

@@ -29,9 +29,9 @@ constexpr double kDamping = 0.5;
 constexpr double kMaxStepRatio = 0.25;  // × the mean incident edge, per iteration
 constexpr double kFarSample = 2.0;  // × the face's longest edge: another sheet
 // Re-syntheses per iteration when a step turned a face over.
-constexpr int kGuardAttempts = 4;
+constexpr int kGuardAttempts = 16;
 // Fixed chunks of the face list (the result is the same for any thread count).
-constexpr std::size_t kChunks = 8;
+constexpr std::size_t kChunks = 4;
 
 std::vector<std::array<double, 3>> lattice_samples() {
   std::vector<std::array<double, 3>> out;
@@ -122,7 +122,7 @@ Result<NormalFitStats> fit_normal_offsets(const TriangleMesh& input, const SemiR
       for (const auto& b : samples) {
         const Vec3d x = b[0] * p[0] + b[1] * p[1] + b[2] * p[2];
         const Vec3d e = query->closest_point(scale * x, hint) / scale - x;
-        if (squared_norm(e) > kFarSample * kFarSample * longest2) continue;
+        if (!(squared_norm(e) <= kFarSample * kFarSample * longest2)) continue;  // NaN too
         for (int k = 0; k < 3; ++k) {
           if (!movable[t[k]]) continue;
           out.num[t[k]] += area * b[k] * dot(e, normal[t[k]]);
@@ -166,6 +166,8 @@ Result<NormalFitStats> fit_normal_offsets(const TriangleMesh& input, const SemiR
   std::vector<Sums> sums(kChunks);
   std::vector<double> step(nv, 0);
   std::vector<Vec3d> previous, previous_normal;
+  std::vector<double> previous_x(nv, 0);
+  std::vector<std::uint32_t> ring, sources;
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     // Chunks run `threads` at a time, each one sequentially with its own
     // hint (a hint never changes a query's answer).
@@ -197,6 +199,15 @@ Result<NormalFitStats> fit_normal_offsets(const TriangleMesh& input, const SemiR
     }
     previous = positions;
     previous_normal = normal;
+    for (std::size_t v = 0; v < nv; ++v) previous_x[v] = local[v].x;
+    // Freezes v if it may move; true if it was not frozen yet.
+    auto freeze = [&](std::uint32_t v) {
+      if (!movable[v] || frozen[v]) return false;
+      frozen[v] = 1;
+      ++stats.frozen_vertices;
+      return true;
+    };
+    bool clean = false;
     for (int attempt = 0; attempt < kGuardAttempts; ++attempt) {
       // The nearest normal mesh, coarse to fine: each vertex on the line
       // through its new prediction along its new frame normal, at the
@@ -213,18 +224,53 @@ Result<NormalFitStats> fit_normal_offsets(const TriangleMesh& input, const SemiR
         positions[v] = s + frame.to_global(local[v]);
         normal[v] = frame.n;
       }
-      std::size_t newly_frozen = 0;
+      std::size_t turned = 0, newly_frozen = 0;
       for (std::size_t i = 0; i < faces.size(); ++i) {
         const Triangle& t = faces[i];
         if (dot(face_normal(t), surface_normal[i]) >= 0) continue;
-        for (std::uint32_t u : t)
-          if (movable[u] && !frozen[u]) {
-            frozen[u] = 1;
-            ++newly_frozen;
+        ++turned;
+        // Freeze the face's corners; if they all are frozen already (and
+        // still moved), what places them moved: their stencils' and frames'
+        // vertices, and so on upwards, one ring of sources per attempt.
+        // Frozen all the way up, the face is back where it was.
+        ring.assign(t.begin(), t.end());
+        while (!ring.empty()) {
+          std::size_t froze = 0;
+          for (std::uint32_t u : ring) froze += freeze(u);
+          if (froze > 0) {
+            newly_frozen += froze;
+            break;
           }
+          sources.clear();
+          for (std::uint32_t u : ring) {
+            if (!movable[u]) continue;
+            const int level = mesh.birth_level(u) - 1;
+            const EdgeRef e = mesh.parent_edge(u);
+            butterfly_stencil(mesh, level, e, scratch);
+            for (const auto& [w, weight] : scratch) sources.push_back(w);
+            for (std::uint32_t w : mesh.corners(level, e.face)) sources.push_back(w);
+            const EdgeRef o = mesh.opposite(level, e);
+            if (o.valid())
+              for (std::uint32_t w : mesh.corners(level, o.face)) sources.push_back(w);
+          }
+          std::sort(sources.begin(), sources.end());
+          sources.erase(std::unique(sources.begin(), sources.end()), sources.end());
+          ring.swap(sources);
+        }
       }
-      stats.frozen_vertices += newly_frozen;
+      if (turned == 0) {
+        clean = true;
+        break;
+      }
       if (newly_frozen == 0) break;
+    }
+    if (!clean) {
+      // A face is still turned over: this iteration is undone and the fit
+      // ends here, so the fit never turns a face over.
+      positions = previous;
+      normal = previous_normal;
+      for (std::size_t v = 0; v < nv; ++v) local[v].x = previous_x[v];
+      break;
     }
   }
   double sum2 = 0;

@@ -29,8 +29,13 @@
 //    input's smoothed normal near it, or from its own pre-fit normal if it
 //    was turned over before: a thin face whose corners move apart along
 //    different normals) freezes its corners: their steps are dropped from
-//    then on and the synthesis runs again (up to kGuardAttempts times per
-//    iteration).
+//    then on and the synthesis runs again. A frozen vertex still follows
+//    its prediction; if all of a turned face's corners are frozen, the
+//    vertices their stencils and frames read are frozen too, and so on
+//    upwards (frozen all the way up, the face is back where it was). If a
+//    face is still turned over after kGuardAttempts syntheses, the
+//    iteration is undone and the fit stops: the fit never turns a face
+//    over.
 // Base vertices (the scale coefficients) and boundary vertices (which lie on
 // the input's boundary curve, a strip the face samples do not see) keep
 // their positions.
@@ -54,7 +59,7 @@ struct NormalFitOptions {
 };
 
 struct NormalFitStats {
-  std::size_t moved_vertices = 0;         // vertices the fit may move
+  std::size_t moved_vertices = 0;         // vertices the fit may move (interior odd vertices)
   double rms_offset = 0, max_offset = 0;  // absolute moves, over those vertices
   std::size_t frozen_vertices = 0;        // stopped because a step turned a face over
 };

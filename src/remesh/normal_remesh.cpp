@@ -1088,24 +1088,32 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
       // only the kept one is fitted (0.6 s on the bunny; fitting every
       // candidate could change the choice, not measured).
       std::vector<Vec3d> pierced = best->surface->positions;
-      NMC_ASSIGN_OR_RETURN(NormalFitStats fit,
-                           fit_normal_offsets(clean.mesh, best->surface->mesh, best->surface->positions));
+      Result<NormalFitStats> fit = fit_normal_offsets(clean.mesh, best->surface->mesh, best->surface->positions);
       // Kept only if it measures closer (with the selection's samples, as
       // the pierced remesh was): ogre, whose 44 components and 12 % of
       // non-normal vertices give the residuals other sheets, measured 76.72
-      // -> 73.02 dB fitted; every other shared mesh gains 2-4 dB.
-      MetricOptions metric;
-      metric.samples = kSelectionSamples;
-      NMC_ASSIGN_OR_RETURN(
-          ErrorReport fitted,
-          measure_error(input, best->surface->mesh.extract(std::span<const Vec3d>(best->surface->positions)), metric));
-      if (fitted.rms < best_rms) {
-        best->stats.fit_vertices = fit.moved_vertices;
-        best->stats.fit_rms_offset = fit.rms_offset;
-        best->stats.fit_max_offset = fit.max_offset;
+      // -> 73.02 dB fitted; every other shared mesh gains 2-4 dB. A fit that
+      // fails (the nearest-point query could not be built) leaves the pierced
+      // remesh too.
+      Result<ErrorReport> fitted = invalid_argument("not measured");
+      if (fit.ok()) {
+        MetricOptions metric;
+        metric.samples = kSelectionSamples;
+        fitted = measure_error(input, best->surface->mesh.extract(std::span<const Vec3d>(best->surface->positions)),
+                               metric);
+      }
+      if (fit.ok() && fitted.ok() && fitted->rms < best_rms) {
+        best->stats.fit_vertices = fit->moved_vertices;
+        best->stats.fit_rms_offset = fit->rms_offset;
+        best->stats.fit_max_offset = fit->max_offset;
       } else {
         best->surface->positions = std::move(pierced);
-        if (!options.quiet) std::fprintf(stderr, "nmc: remesh: fit not kept (%.2f dB)\n", fitted.psnr_db());
+        if (!options.quiet) {
+          const std::string why = !fit.ok()      ? fit.status().message()
+                                  : !fitted.ok() ? fitted.status().message()
+                                                 : std::to_string(fitted->psnr_db()) + " dB";
+          std::fprintf(stderr, "nmc: remesh: fit not kept (%s)\n", why.c_str());
+        }
       }
       best->stats.seconds_fit = elapsed(fit_start);
     }

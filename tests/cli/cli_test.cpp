@@ -223,9 +223,8 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   EXPECT_EQ(pierced["fit_vertices"].get<int>(), 0);
   EXPECT_GT(j["fit_vertices"].get<int>(), j["vertices"].get<int>() / 2);
   EXPECT_GE(j["psnr_db"].get<double>(), pierced["psnr_db"].get<double>() + 1.0);
-  EXPECT_EQ(j["non_normal"], pierced["non_normal"]);  // the fit keeps every detail's tangential parts
   EXPECT_LE(j["flipped_faces"].get<double>(), 0.01 * j["faces"].get<double>());
-  EXPECT_LE(j["flipped_faces"].get<int>(), pierced["flipped_faces"].get<int>() + 5);
+  EXPECT_LE(j["flipped_faces"].get<int>(), pierced["flipped_faces"].get<int>() + 2);
   nlohmann::json info = run_json("info --json " + dir + "/m.nrm");
   EXPECT_EQ(info["genus"].get<int>(), 1);
   EXPECT_EQ(info["vertices"].get<int>(), j["vertices"].get<int>());

@@ -80,6 +80,29 @@ TEST(NormalFit, KeepsTheMeshNormalAndBringsItCloser) {
   }
 }
 
+// Where the details have tangential parts (a non-normal hierarchy: odd
+// vertices at their edge midpoints plus a random offset), the fit changes
+// the normal parts only: every tangential coordinate comes back unchanged
+// (to rounding) from the re-synthesis.
+TEST(NormalFit, KeepsTangentialDetails) {
+  const TriangleMesh base = make_icosahedron();
+  SemiRegularMesh mesh = test::refine(base, 3, 0.6, 11);
+  std::vector<Vec3d> positions = test::displaced_positions(mesh, base, 0.05, 5);
+  const WaveletCoefficients c0 = forward_transform(mesh, positions, WaveletTransform::Butterfly).value();
+  Result<NormalFitStats> stats = fit_normal_offsets(make_icosphere(5), mesh, positions);
+  ASSERT_TRUE(stats.ok());
+  const WaveletCoefficients c1 = forward_transform(mesh, positions, WaveletTransform::Butterfly).value();
+  std::size_t tangential = 0, moved = 0;
+  for (std::size_t i = 0; i < c0.details.size(); ++i) {
+    EXPECT_NEAR(c1.details[i].y, c0.details[i].y, 1e-12) << i;
+    EXPECT_NEAR(c1.details[i].z, c0.details[i].z, 1e-12) << i;
+    tangential += std::hypot(c0.details[i].y, c0.details[i].z) > 1e-3;
+    moved += std::abs(c1.details[i].x - c0.details[i].x) > 1e-4;
+  }
+  EXPECT_GT(tangential, c0.details.size() / 2);  // the test means something
+  EXPECT_GT(moved, c0.details.size() / 2);
+}
+
 // More iterations never lose (within the metric's sampling noise, 0.05 dB).
 TEST(NormalFit, IterationsDoNotLose) {
   const TriangleMesh input = make_icosphere(5);
