@@ -14,7 +14,6 @@
 #include <future>
 #include <memory>
 
-#include "metric/distance.h"
 #include "wavelet/stencil.h"
 
 namespace nmc {
@@ -52,24 +51,13 @@ std::vector<char> movable_vertices(const SemiRegularMesh& mesh) {
   return out;
 }
 
-Result<NormalFitStats> fit_normal_offsets(const TriangleMesh& input, const SemiRegularMesh& mesh,
-                                          std::vector<Vec3d>& positions, const NormalFitOptions& options) {
+NormalFitStats fit_normal_offsets(const InputSurface& input, const SemiRegularMesh& mesh, std::vector<Vec3d>& positions,
+                                  const NormalFitOptions& options) {
   NormalFitStats stats;
   const std::vector<char> movable = movable_vertices(mesh);
   for (char m : movable) stats.moved_vertices += m != 0;
   if (options.iterations <= 0 || stats.moved_vertices == 0) return stats;
   const std::size_t nv = positions.size(), nb = mesh.num_base_vertices();
-
-  // Nearest-point queries want coordinates within [-1, 1]: scale by a power
-  // of two (exact), as the metric does.
-  double extent = 0;
-  for (const Vec3d& p : input.positions) extent = std::max({extent, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
-  const double scale = extent > 0 ? std::ldexp(1.0, -std::ilogb(extent) - 1) : 1.0;
-  TriangleMesh scaled = input;
-  for (Vec3d& p : scaled.positions) p = scale * p;
-  NMC_ASSIGN_OR_RETURN(std::unique_ptr<detail::NearestTriangleQuery> query,
-                       detail::NearestTriangleQuery::build(scaled, std::max(1u, options.threads)));
-  scaled = TriangleMesh{};
 
   // Vertices in id order are coarse to fine (canonical hierarchy), so one
   // forward sweep re-synthesizes them. The local details, the frame normals
@@ -121,7 +109,7 @@ Result<NormalFitStats> fit_normal_offsets(const TriangleMesh& input, const SemiR
           std::max({squared_norm(p[1] - p[0]), squared_norm(p[2] - p[1]), squared_norm(p[0] - p[2])});
       for (const auto& b : samples) {
         const Vec3d x = b[0] * p[0] + b[1] * p[1] + b[2] * p[2];
-        const Vec3d e = query->closest_point(scale * x, hint) / scale - x;
+        const Vec3d e = input.closest_point(x, hint) - x;
         if (!(squared_norm(e) <= kFarSample * kFarSample * longest2)) continue;  // NaN too
         for (int k = 0; k < 3; ++k) {
           if (!movable[t[k]]) continue;
@@ -132,30 +120,18 @@ Result<NormalFitStats> fit_normal_offsets(const TriangleMesh& input, const SemiR
     }
   };
 
-  // The input's (smoothed) normal near each face, for the guard: the
-  // area-weighted vertex normals interpolated at the input point nearest the
-  // face's centroid (remesh.h's flipped_faces measure).
-  std::vector<Vec3d> vertex_normal(input.positions.size(), Vec3d{0, 0, 0});
-  for (const Triangle& u : input.triangles) {
-    const Vec3d m = cross(input.positions[u[1]] - input.positions[u[0]], input.positions[u[2]] - input.positions[u[0]]);
-    for (std::uint32_t k : u) vertex_normal[k] += m;
-  }
+  // The input's smoothed normal near each face, for the guard (the
+  // flipped_faces measure of remesh.h: at the input point nearest the face's
+  // centroid).
   auto face_normal = [&](const Triangle& t) {
     return cross(positions[t[1]] - positions[t[0]], positions[t[2]] - positions[t[0]]);
   };
-  std::vector<Vec3d> surface_normal(faces.size(), Vec3d{0, 0, 0});
+  std::vector<Vec3d> surface_normal(faces.size());
   {
     std::uint32_t hint = kNoIndex;
     for (std::size_t i = 0; i < faces.size(); ++i) {
       const Triangle& t = faces[i];
-      const Vec3d c = (positions[t[0]] + positions[t[1]] + positions[t[2]]) / 3.0;
-      const Vec3d q = query->closest_point(scale * c, hint) / scale;
-      const std::uint32_t tri = query->mesh_triangle(hint);
-      if (tri == detail::NearestTriangleQuery::kNoTriangle) continue;
-      const Triangle& u = input.triangles[tri];
-      const Vec3d p0 = input.positions[u[0]], p1 = input.positions[u[1]], p2 = input.positions[u[2]];
-      const double w0 = norm(cross(p1 - q, p2 - q)), w1 = norm(cross(p2 - q, p0 - q)), w2 = norm(cross(p0 - q, p1 - q));
-      surface_normal[i] = w0 * vertex_normal[u[0]] + w1 * vertex_normal[u[1]] + w2 * vertex_normal[u[2]];
+      surface_normal[i] = input.smoothed_normal((positions[t[0]] + positions[t[1]] + positions[t[2]]) / 3.0, hint);
       // A face already turned over before the fit (a fold of the remesh's
       // own) is judged against its own start instead.
       if (dot(face_normal(t), surface_normal[i]) < 0) surface_normal[i] = face_normal(t);

@@ -48,6 +48,7 @@
 #include <vector>
 
 #include "mesh/semi_regular_mesh.h"
+#include "remesh/input_surface.h"
 #include "nmc/mesh.h"
 #include "nmc/status.h"
 
@@ -68,9 +69,8 @@ struct NormalFitStats {
 std::vector<char> movable_vertices(const SemiRegularMesh& mesh);
 
 // Fits (mesh, positions) to `input` as above.
-// \pre positions.size() == mesh.num_vertices(); `input` has a face.
-// ResourceLimit / InvalidMesh from the input's nearest-point query.
-Result<NormalFitStats> fit_normal_offsets(const TriangleMesh& input, const SemiRegularMesh& mesh,
-                                          std::vector<Vec3d>& positions, const NormalFitOptions& options = {});
+// \pre positions.size() == mesh.num_vertices().
+NormalFitStats fit_normal_offsets(const InputSurface& input, const SemiRegularMesh& mesh, std::vector<Vec3d>& positions,
+                                  const NormalFitOptions& options = {});
 
 }  // namespace nmc

@@ -32,6 +32,7 @@
 #include "metric/distance.h"
 #include "metric/point_triangle.h"
 #include "nmc/metric.h"
+#include "remesh/input_surface.h"
 #include "remesh/normal_fit.h"
 #include "remesh/simplify.h"
 #include "wavelet/stencil.h"
@@ -362,15 +363,8 @@ class Remesher {
  public:
   Remesher(const TriangleMesh& input, const BaseDomain& domain, SemiRegularMesh& mesh, const RemeshOptions& options)
       : in_(input), domain_(domain), mesh_(mesh), options_(options), charts_(mesh), rays_(input) {
-    // Nearest-surface queries want coordinates within [-1, 1]: scale by a
-    // power of two (exact).
-    double extent = 0;
-    for (const Vec3d& p : input.positions) extent = std::max({extent, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
-    nearest_scale_ = extent > 0 ? std::ldexp(1.0, -std::ilogb(extent) - 1) : 1.0;
-    TriangleMesh scaled = input;
-    for (Vec3d& p : scaled.positions) p = nearest_scale_ * p;
-    Result<std::unique_ptr<detail::NearestTriangleQuery>> query = detail::NearestTriangleQuery::build(scaled, 1);
-    if (query.ok()) nearest_ = std::move(query).value();
+    Result<InputSurface> surface = InputSurface::build(input, 1);
+    if (surface.ok()) surface_ = std::move(surface).value();
     boundary_mask_ = boundary_edge_mask(input.triangles);
     boundary_length_.assign(input.positions.size(), 0.0);
     for (std::uint32_t t = 0; t < input.triangles.size(); ++t)
@@ -385,16 +379,16 @@ class Remesher {
 
   // Distance from p to the input surface (+infinity without a query).
   double surface_distance(Vec3d p) const {
-    if (!nearest_) return kInfinity;
+    if (!surface_) return kInfinity;
     std::uint32_t hint = kNoIndex;
-    return std::sqrt(nearest_->squared_distance(nearest_scale_ * p, hint)) / nearest_scale_;
+    return surface_->distance(p, hint);
   }
 
   // The input surface point nearest to p (p itself without a query).
   Vec3d closest_surface_point(Vec3d p) const {
-    if (!nearest_) return p;
+    if (!surface_) return p;
     std::uint32_t hint = kNoIndex;
-    return nearest_->closest_point(nearest_scale_ * p, hint) / nearest_scale_;
+    return surface_->closest_point(p, hint);
   }
 
   void run(std::vector<Vec3d>& positions, std::vector<char>& non_normal, RemeshStats& stats);
@@ -439,8 +433,7 @@ class Remesher {
   const RemeshOptions& options_;
   Charts charts_;
   RayCaster rays_;
-  std::unique_ptr<detail::NearestTriangleQuery> nearest_;
-  double nearest_scale_ = 1.0;
+  std::optional<InputSurface> surface_;  // empty if the query could not be built
   std::vector<Vec3d>* positions_ = nullptr;
   std::vector<char>* non_normal_ = nullptr;
   std::vector<BaseParam> vparam_;
@@ -743,7 +736,7 @@ Remesher::Leaf Remesher::leaf(int level, std::uint32_t f) const {
     // length × d³ / 3 to the integrated squared input-to-remesh distance.
     boundary += boundary_length_[p] * d2 * std::sqrt(d2) / 3.0;
   }
-  if (!nearest_) {
+  if (!surface_) {
     out.key = sum;
   } else {
     // The order key is the face's integrated squared distance to the input,
@@ -877,38 +870,15 @@ Status RemeshOptions::validate() const {
 
 namespace {
 
-// Remesh faces whose normal makes more than 90° with the input's surface
-// normal at the input point nearest their centroid (the remesh must have
-// none). The input's normal there is the interpolation of its area-weighted
-// vertex normals over the nearest triangle: a scan's own tiny folds (the
-// bunny has some) would otherwise count. Zero-area faces do not count.
-Result<std::size_t> count_flipped_faces(const TriangleMesh& input, const TriangleMesh& remesh) {
-  double extent = 0;
-  for (const Vec3d& p : input.positions) extent = std::max({extent, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
-  const double scale = extent > 0 ? std::ldexp(1.0, -std::ilogb(extent) - 1) : 1.0;
-  TriangleMesh scaled = input;
-  for (Vec3d& p : scaled.positions) p = scale * p;
-  NMC_ASSIGN_OR_RETURN(std::unique_ptr<detail::NearestTriangleQuery> query,
-                       detail::NearestTriangleQuery::build(scaled, 1));
-  std::vector<Vec3d> vertex_normal(input.positions.size(), Vec3d{0, 0, 0});
-  for (const Triangle& u : input.triangles) {
-    const Vec3d m = cross(input.positions[u[1]] - input.positions[u[0]], input.positions[u[2]] - input.positions[u[0]]);
-    for (std::uint32_t k : u) vertex_normal[k] += m;
-  }
+// Remesh faces whose normal makes more than 90° with the input's smoothed
+// normal (InputSurface::smoothed_normal) at the input point nearest their
+// centroid (the remesh must have none). Zero-area faces do not count.
+std::size_t count_flipped_faces(const InputSurface& input, const TriangleMesh& remesh) {
   std::size_t flipped = 0;
   std::uint32_t hint = kNoIndex;
   for (const Triangle& t : remesh.triangles) {
     const Vec3d a = remesh.positions[t[0]], b = remesh.positions[t[1]], c = remesh.positions[t[2]];
-    const Vec3d n = cross(b - a, c - a);
-    const Vec3d q = query->closest_point(scale * ((a + b + c) / 3.0), hint) / scale;
-    const std::uint32_t tri = query->mesh_triangle(hint);
-    if (tri == detail::NearestTriangleQuery::kNoTriangle) continue;
-    const Triangle& u = input.triangles[tri];
-    const Vec3d p0 = input.positions[u[0]], p1 = input.positions[u[1]], p2 = input.positions[u[2]];
-    // Barycentric weights of q (on the triangle) by unsigned sub-areas.
-    const double w0 = norm(cross(p1 - q, p2 - q)), w1 = norm(cross(p2 - q, p0 - q)), w2 = norm(cross(p0 - q, p1 - q));
-    const Vec3d m = w0 * vertex_normal[u[0]] + w1 * vertex_normal[u[1]] + w2 * vertex_normal[u[2]];
-    flipped += dot(n, m) < 0;
+    flipped += dot(cross(b - a, c - a), input.smoothed_normal((a + b + c) / 3.0, hint)) < 0;
   }
   return flipped;
 }
@@ -1079,6 +1049,8 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
     }
     // The stage's wall time, every candidate included.
     best->stats.seconds_refine = elapsed(start) - best->stats.seconds_simplify;
+    // One query on the input for the fit and the flipped-face count.
+    NMC_ASSIGN_OR_RETURN(InputSurface surface, InputSurface::build(clean.mesh, 2));
     // A parametric remesh (pierce off) keeps every vertex at its parametric
     // midpoint on the surface, as the MAPS remeshes it stands for.
     if (options.fit && options.pierce) {
@@ -1088,37 +1060,32 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
       // only the kept one is fitted (0.6 s on the bunny; fitting every
       // candidate could change the choice, not measured).
       std::vector<Vec3d> pierced = best->surface->positions;
-      Result<NormalFitStats> fit = fit_normal_offsets(clean.mesh, best->surface->mesh, best->surface->positions);
+      const NormalFitStats fit = fit_normal_offsets(surface, best->surface->mesh, best->surface->positions);
       // Kept only if it measures closer (with the selection's samples, as
       // the pierced remesh was): ogre, whose 44 components and 12 % of
       // non-normal vertices give the residuals other sheets, measured 76.72
-      // -> 73.02 dB fitted; every other shared mesh gains 2-4 dB. A fit that
-      // fails (the nearest-point query could not be built) leaves the pierced
-      // remesh too.
-      Result<ErrorReport> fitted = invalid_argument("not measured");
-      if (fit.ok()) {
-        MetricOptions metric;
-        metric.samples = kSelectionSamples;
-        fitted = measure_error(input, best->surface->mesh.extract(std::span<const Vec3d>(best->surface->positions)),
-                               metric);
-      }
-      if (fit.ok() && fitted.ok() && fitted->rms < best_rms) {
-        best->stats.fit_vertices = fit->moved_vertices;
-        best->stats.fit_rms_offset = fit->rms_offset;
-        best->stats.fit_max_offset = fit->max_offset;
+      // -> 73.02 dB fitted; every other shared mesh gains 2-4 dB. A fitted
+      // remesh that cannot be measured leaves the pierced one too.
+      MetricOptions metric;
+      metric.samples = kSelectionSamples;
+      Result<ErrorReport> fitted = measure_error(
+          input, best->surface->mesh.extract(std::span<const Vec3d>(best->surface->positions)), metric);
+      if (fitted.ok() && fitted->rms < best_rms) {
+        best->stats.fit_vertices = fit.moved_vertices;
+        best->stats.fit_rms_offset = fit.rms_offset;
+        best->stats.fit_max_offset = fit.max_offset;
       } else {
         best->surface->positions = std::move(pierced);
         if (!options.quiet) {
-          const std::string why = !fit.ok()      ? fit.status().message()
-                                  : !fitted.ok() ? fitted.status().message()
-                                                 : std::to_string(fitted->psnr_db()) + " dB";
+          const std::string why =
+              fitted.ok() ? std::to_string(fitted->psnr_db()) + " dB" : fitted.status().message();
           std::fprintf(stderr, "nmc: remesh: fit not kept (%s)\n", why.c_str());
         }
       }
       best->stats.seconds_fit = elapsed(fit_start);
     }
-    NMC_ASSIGN_OR_RETURN(best->stats.flipped_faces,
-                         count_flipped_faces(clean.mesh, best->surface->mesh.extract(best->surface->positions)));
+    best->stats.flipped_faces =
+        count_flipped_faces(surface, best->surface->mesh.extract(std::span<const Vec3d>(best->surface->positions)));
     return std::move(*best);
   } catch (const std::bad_alloc&) {
     return resource_limit("remesh: out of memory");

@@ -60,9 +60,10 @@ TEST(NormalFit, KeepsTheMeshNormalAndBringsItCloser) {
     const TriangleMesh input = make_icosphere(5);
     const std::vector<Vec3d> before = h.positions;
     const WaveletCoefficients c0 = forward_transform(h.mesh, before, WaveletTransform::Butterfly).value();
-    Result<NormalFitStats> stats = fit_normal_offsets(input, h.mesh, h.positions);
-    ASSERT_TRUE(stats.ok()) << stats.status().message();
-    EXPECT_EQ(stats->moved_vertices, h.mesh.num_vertices() - h.mesh.num_base_vertices());
+    Result<InputSurface> surface = InputSurface::build(input, 2);
+    ASSERT_TRUE(surface.ok()) << surface.status().message();
+    const NormalFitStats stats = fit_normal_offsets(*surface, h.mesh, h.positions);
+    EXPECT_EQ(stats.moved_vertices, h.mesh.num_vertices() - h.mesh.num_base_vertices());
     const WaveletCoefficients c1 = forward_transform(h.mesh, h.positions, WaveletTransform::Butterfly).value();
     ASSERT_EQ(c0.details.size(), c1.details.size());
     std::size_t moved = 0;
@@ -75,8 +76,8 @@ TEST(NormalFit, KeepsTheMeshNormalAndBringsItCloser) {
     for (std::size_t v = 0; v < h.mesh.num_base_vertices(); ++v) EXPECT_EQ(h.positions[v], before[v]) << v;
     const double gain = psnr(input, h.mesh, h.positions) - psnr(input, h.mesh, before);
     EXPECT_GE(gain, 6.0) << "fit gained " << gain << " dB";
-    EXPECT_GT(stats->max_offset, 0.0);
-    EXPECT_LE(stats->rms_offset, stats->max_offset);
+    EXPECT_GT(stats.max_offset, 0.0);
+    EXPECT_LE(stats.rms_offset, stats.max_offset);
   }
 }
 
@@ -89,8 +90,10 @@ TEST(NormalFit, KeepsTangentialDetails) {
   SemiRegularMesh mesh = test::refine(base, 3, 0.6, 11);
   std::vector<Vec3d> positions = test::displaced_positions(mesh, base, 0.05, 5);
   const WaveletCoefficients c0 = forward_transform(mesh, positions, WaveletTransform::Butterfly).value();
-  Result<NormalFitStats> stats = fit_normal_offsets(make_icosphere(5), mesh, positions);
-  ASSERT_TRUE(stats.ok());
+  const TriangleMesh input = make_icosphere(5);
+  Result<InputSurface> surface = InputSurface::build(input, 2);
+  ASSERT_TRUE(surface.ok());
+  fit_normal_offsets(*surface, mesh, positions);
   const WaveletCoefficients c1 = forward_transform(mesh, positions, WaveletTransform::Butterfly).value();
   std::size_t tangential = 0, moved = 0;
   for (std::size_t i = 0; i < c0.details.size(); ++i) {
@@ -111,7 +114,9 @@ TEST(NormalFit, IterationsDoNotLose) {
     SphereHierarchy h = pierced_sphere(3, 1.0);
     NormalFitOptions options;
     options.iterations = iterations;
-    ASSERT_TRUE(fit_normal_offsets(input, h.mesh, h.positions, options).ok());
+    Result<InputSurface> surface = InputSurface::build(input, 2);
+    ASSERT_TRUE(surface.ok());
+    fit_normal_offsets(*surface, h.mesh, h.positions, options);
     const double p = psnr(input, h.mesh, h.positions);
     EXPECT_GE(p, previous - 0.05) << iterations << " iterations";
     previous = p;
@@ -129,9 +134,11 @@ TEST(NormalFit, APlaneStaysPut) {
   for (std::uint32_t v = static_cast<std::uint32_t>(mesh.num_base_vertices()); v < mesh.num_vertices(); ++v)
     positions[v] = butterfly_predict(mesh, mesh.birth_level(v) - 1, mesh.parent_edge(v), positions, scratch);
   const std::vector<Vec3d> before = positions;
-  Result<NormalFitStats> stats = fit_normal_offsets(make_plane_grid(16), mesh, positions);
-  ASSERT_TRUE(stats.ok());
-  EXPECT_LE(stats->max_offset, 1e-12);
+  const TriangleMesh plane = make_plane_grid(16);
+  Result<InputSurface> surface = InputSurface::build(plane, 2);
+  ASSERT_TRUE(surface.ok());
+  const NormalFitStats stats = fit_normal_offsets(*surface, mesh, positions);
+  EXPECT_LE(stats.max_offset, 1e-12);
   // The grid's boundary vertices are not moved at all.
   for (std::size_t v = 0; v < positions.size(); ++v)
     if (mesh.is_boundary_vertex(static_cast<std::uint32_t>(v))) {
@@ -147,7 +154,9 @@ TEST(NormalFit, ThreadCountDoesNotChangeTheResult) {
     SphereHierarchy h = pierced_sphere(3, 0.6);
     NormalFitOptions options;
     options.threads = threads;
-    ASSERT_TRUE(fit_normal_offsets(input, h.mesh, h.positions, options).ok());
+    Result<InputSurface> surface = InputSurface::build(input, 2);
+    ASSERT_TRUE(surface.ok());
+    fit_normal_offsets(*surface, h.mesh, h.positions, options);
     results.push_back(h.positions);
   }
   for (std::size_t i = 1; i < results.size(); ++i)

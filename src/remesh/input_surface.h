@@ -1,0 +1,41 @@
+// The remesher's view of its input surface: nearest-point queries in the
+// input's own coordinates, and the input's smoothed normal at a nearest
+// point. One piece of code for the refinement (Remesher), the normal fit and
+// the flipped-face count, which all ask the same questions of the input.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "metric/distance.h"
+#include "nmc/mesh.h"
+#include "nmc/status.h"
+
+namespace nmc {
+
+class InputSurface {
+ public:
+  // NearestTriangleQuery wants coordinates within [-1, 1]: the input is
+  // scaled by a power of two (exact) and every answer scaled back. \pre
+  // `mesh` outlives the InputSurface. Errors as NearestTriangleQuery::build.
+  static Result<InputSurface> build(const TriangleMesh& mesh, unsigned threads);
+
+  // A hint as NearestTriangleQuery's (any value; kNoIndex: none): it seeds
+  // the search and names the nearest triangle on return.
+  double distance(Vec3d p, std::uint32_t& hint) const;
+  Vec3d closest_point(Vec3d p, std::uint32_t& hint) const;
+  // The input's normal at the point nearest p: its area-weighted vertex
+  // normals interpolated over the nearest triangle (not normalized; zero
+  // where no triangle is found). A scan's own tiny folds do not turn it.
+  Vec3d smoothed_normal(Vec3d p, std::uint32_t& hint) const;
+
+ private:
+  InputSurface() = default;
+  const TriangleMesh* mesh_ = nullptr;
+  std::unique_ptr<detail::NearestTriangleQuery> query_;
+  double scale_ = 1.0;
+  std::vector<Vec3d> vertex_normal_;  // area-weighted sums of the incident faces' normals
+};
+
+}  // namespace nmc
