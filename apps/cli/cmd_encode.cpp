@@ -175,22 +175,9 @@ int run_encode(const EncodeArgs& args, bool target_given) {
     if (!remeshed.ok()) return report_error(remeshed.status().with_prefix(args.input));
     seconds["remesh"] = seconds_since(stage_start);
     const RemeshStats& s = remeshed->stats;
-    const double odd = static_cast<double>(s.vertices - s.base_vertices);
-    remesh_report = {{"mode", args.remesh},
-                     {"base_choice", base_choice_name(remesh_options.base_choice)},
-                     {"base_vertices", s.base_vertices},
-                     {"base_faces", s.base_faces},
-                     {"base_relaxed", s.base_relaxed},
-                     {"levels", s.levels},
-                     {"vertices", s.vertices},
-                     {"faces", s.faces},
-                     {"non_normal", s.non_normal},
-                     {"non_normal_fraction", odd > 0 ? static_cast<double>(s.non_normal) / odd : 0.0},
-                     {"split_bowties", s.split_bowties},
-                     {"folded_faces", s.folded_faces},
-                     {"flipped_faces", s.flipped_faces},
-                     {"fit_vertices", s.fit_vertices},
-                     {"seconds", {{"simplify", s.seconds_simplify}, {"refine", s.seconds_refine}, {"fit", s.seconds_fit}}}};
+    remesh_report = remesh_stats_json(s, remesh_options.base_choice);
+    remesh_report["mode"] = args.remesh;
+    remesh_report["seconds"] = {{"simplify", s.seconds_simplify}, {"refine", s.seconds_refine}, {"fit", s.seconds_fit}};
     surface = remeshed->surface;
     input_mesh = std::move(mesh).value();
   }

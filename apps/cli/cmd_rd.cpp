@@ -175,25 +175,12 @@ Result<RemeshStage> remesh_input(RdRun& run, RemeshOptions options, bool pierce,
   run.progress.stage("rd: remesh: " + std::to_string(s.base_vertices) + " base vertices, " + std::to_string(s.levels) +
                      " levels, " + std::to_string(s.vertices) + " vertices, PSNR " + fixed(error->psnr_db(), 2) +
                      " dB");
-  RemeshStage stage{result->surface,
-                    {{"pierce", pierce},
-                     {"base_choice", base_choice_name(options.base_choice)},
-                     {"input_vertices", s.input_vertices},
-                     {"base_vertices", s.base_vertices},
-                     {"base_faces", s.base_faces},
-                     {"base_relaxed", s.base_relaxed},
-                     {"levels", s.levels},
-                     {"vertices", s.vertices},
-                     {"faces", s.faces},
-                     {"non_normal", s.non_normal},
-                     {"split_bowties", s.split_bowties},
-                     {"folded_faces", s.folded_faces},
-                     {"flipped_faces", s.flipped_faces},
-                     {"fit_vertices", s.fit_vertices},
-                     {"psnr_db", json_number(error->psnr_db())},
-                     {"rms_rel", error->rms_rel()},
-                     {"max_rel", error->max_rel()},
-                     {"seconds", seconds}}};
+  RemeshStage stage{result->surface, remesh_stats_json(s, options.base_choice)};
+  stage.report["pierce"] = pierce;
+  stage.report["psnr_db"] = json_number(error->psnr_db());
+  stage.report["rms_rel"] = error->rms_rel();
+  stage.report["max_rel"] = error->max_rel();
+  stage.report["seconds"] = seconds;
   return stage;
 }
 

@@ -57,36 +57,25 @@ int run_remesh(RemeshArgs args) {
   Result<ErrorReport> error = measure_error(*input, remesh, metric_options);
   if (!error.ok()) return report_error(error.status());
   const double metric_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - metric_start).count();
-  const double fraction = s.vertices > s.base_vertices
-                              ? static_cast<double>(s.non_normal) / static_cast<double>(s.vertices - s.base_vertices)
-                              : 0.0;
   progress.stage("remesh: " + std::to_string(s.base_vertices) + " base vertices, " + std::to_string(s.levels) +
                  " levels, " + std::to_string(s.vertices) + " vertices, " + std::to_string(s.non_normal) +
                  " non-normal, PSNR " + std::to_string(error->psnr_db()) + " dB; wrote " + args.output);
-  if (args.json)
-    print_json({{"input", args.input},
-                {"output", args.output},
-                {"input_vertices", s.input_vertices},
-                {"base_vertices", s.base_vertices},
-                {"base_faces", s.base_faces},
-                {"base_relaxed", s.base_relaxed},
-                {"base_choice", base_choice_name(args.options.base_choice)},
-                {"levels", s.levels},
-                {"vertices", s.vertices},
-                {"faces", s.faces},
-                {"non_normal", s.non_normal},
-                {"non_normal_fraction", fraction},
-                {"split_bowties", s.split_bowties},
-                {"folded_faces", s.folded_faces},
-                {"flipped_faces", s.flipped_faces},
-                {"fit_vertices", s.fit_vertices},
-                {"fit_rms_offset_rel", s.fit_rms_offset / error->diag},
-                {"fit_max_offset_rel", s.fit_max_offset / error->diag},
-                {"rms_rel", error->rms_rel()},
-                {"max_rel", error->max_rel()},
-                {"psnr_db", json_number(error->psnr_db())},
-                {"seconds", {{"simplify", s.seconds_simplify}, {"refine", s.seconds_refine}, {"fit", s.seconds_fit}, {"total", total},
-                             {"metric", metric_seconds}}}});
+  if (args.json) {
+    nlohmann::json report = remesh_stats_json(s, args.options.base_choice);
+    report["input"] = args.input;
+    report["output"] = args.output;
+    report["fit_rms_offset_rel"] = s.fit_rms_offset / error->diag;
+    report["fit_max_offset_rel"] = s.fit_max_offset / error->diag;
+    report["rms_rel"] = error->rms_rel();
+    report["max_rel"] = error->max_rel();
+    report["psnr_db"] = json_number(error->psnr_db());
+    report["seconds"] = {{"simplify", s.seconds_simplify},
+                         {"refine", s.seconds_refine},
+                         {"fit", s.seconds_fit},
+                         {"total", total},
+                         {"metric", metric_seconds}};
+    print_json(report);
+  }
   return kExitOk;
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <cstdint>
 #include <functional>
@@ -32,6 +33,10 @@ void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string
 
 // "remesh" or "coding", as --base-choice and the JSON reports spell it.
 inline const char* base_choice_name(BaseChoice choice) { return choice == BaseChoice::Remesh ? "remesh" : "coding"; }
+
+// The remesher's statistics as the JSON reports of remesh, encode and rd
+// give them (each adds its own keys: errors, seconds, mode).
+nlohmann::json remesh_stats_json(const RemeshStats& stats, BaseChoice choice);
 
 // How a prefix is measured against the input: our metric with `samples`
 // points per direction, on the decoding with this flatness (DecodeOptions).

@@ -1,4 +1,4 @@
-// The remesher's options, shared by `nmc remesh`, `nmc encode` and `nmc rd`.
+// The remesher's options and its JSON statistics, shared by `nmc remesh`, `nmc encode` and `nmc rd`.
 #include <string>
 
 #include "commands.h"
@@ -35,6 +35,24 @@ void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string
                   "coding (what suits low rates: 0.2 ... 1.3 x sqrt(V), a larger size must be 0.5 dB closer)")
       ->check(CLI::IsMember({"remesh", "coding"}))
       ->default_str(base_choice_name(options.base_choice));
+}
+
+nlohmann::json remesh_stats_json(const RemeshStats& s, BaseChoice choice) {
+  const double odd = static_cast<double>(s.vertices - s.base_vertices);
+  return {{"base_choice", base_choice_name(choice)},
+          {"input_vertices", s.input_vertices},
+          {"base_vertices", s.base_vertices},
+          {"base_faces", s.base_faces},
+          {"base_relaxed", s.base_relaxed},
+          {"levels", s.levels},
+          {"vertices", s.vertices},
+          {"faces", s.faces},
+          {"non_normal", s.non_normal},
+          {"non_normal_fraction", odd > 0 ? static_cast<double>(s.non_normal) / odd : 0.0},
+          {"split_bowties", s.split_bowties},
+          {"folded_faces", s.folded_faces},
+          {"flipped_faces", s.flipped_faces},
+          {"fit_vertices", s.fit_vertices}};
 }
 
 }  // namespace nmc::cli
