@@ -5,15 +5,17 @@
 //   analysis; coding alone = the difference (coefficients/s counters).
 // - BM_Decode: decode() of the whole stream (zerotree + inverse transform +
 //   extraction, no flatness pass): output vertices/s, and the peak heap
-//   bytes per output vertex (global operator new tracking).
+//   bytes per output vertex (the C allocator interposed, below).
 // - BM_DecodeDense: the same on a bumpy torus whose every coefficient is
 //   significant, so that the output is the whole ~100K-vertex hierarchy.
 #include <benchmark/benchmark.h>
 
 #include <malloc.h>
+#include <sys/resource.h>
 
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <new>
@@ -24,30 +26,55 @@
 #include "wavelet/wavelet.h"
 
 namespace {
-std::atomic<std::size_t> g_heap{0}, g_peak{0};
-}  // namespace
-
-// The replacement operators below pair new with malloc and delete with free,
-// which is correct; GCC 12 cannot see through the replacement and warns.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-
-void* operator new(std::size_t size) {
-  void* p = std::malloc(size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  const std::size_t now = g_heap.fetch_add(malloc_usable_size(p)) + malloc_usable_size(p);
-  std::size_t peak = g_peak.load();
+// Live heap bytes and their peak. Signed: blocks allocated before tracking
+// began (or by an aligned allocator, not interposed) may be freed here; the
+// benchmark only reads the peak relative to the level at its start.
+std::atomic<std::int64_t> g_heap{0}, g_peak{0};
+void note_alloc(void* p) {
+  if (p == nullptr) return;
+  const auto size = static_cast<std::int64_t>(malloc_usable_size(p));
+  const std::int64_t now = g_heap.fetch_add(size) + size;
+  std::int64_t peak = g_peak.load();
   while (now > peak && !g_peak.compare_exchange_weak(peak, now)) {
   }
+}
+void note_free(void* p) {
+  if (p != nullptr) g_heap.fetch_sub(static_cast<std::int64_t>(malloc_usable_size(p)));
+}
+}  // namespace
+
+// The C allocator is interposed, not operator new: the decoder grows its
+// largest arrays with realloc (core/pod_vector.h), and operator new calls
+// malloc, so this sees every allocation of both kinds. glibc exports its
+// implementations as __libc_*.
+extern "C" {
+void* __libc_malloc(std::size_t) noexcept;
+void* __libc_calloc(std::size_t, std::size_t) noexcept;
+void* __libc_realloc(void*, std::size_t) noexcept;
+void __libc_free(void*) noexcept;
+
+void* malloc(std::size_t size) noexcept {
+  void* p = __libc_malloc(size);
+  note_alloc(p);
   return p;
 }
-void operator delete(void* p) noexcept {
-  if (p == nullptr) return;
-  g_heap.fetch_sub(malloc_usable_size(p));
-  std::free(p);
+void* calloc(std::size_t n, std::size_t size) noexcept {
+  void* p = __libc_calloc(n, size);
+  note_alloc(p);
+  return p;
 }
-void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
+void* realloc(void* old, std::size_t size) noexcept {
+  note_free(old);
+  void* p = __libc_realloc(old, size);
+  // A failed realloc leaves the old block allocated.
+  note_alloc(p != nullptr || size == 0 ? p : old);
+  return p;
+}
+void free(void* p) noexcept {
+  note_free(p);
+  __libc_free(p);
+}
+}
 
 namespace nmc {
 namespace {
@@ -115,8 +142,11 @@ void run_decode(benchmark::State& state, bool dense, bool flatness = false) {
   if (!flatness) options.flatness = 0;
   std::size_t vertices = 0;
   double peak_per_vertex = 0;
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const long faults_before = usage.ru_minflt + usage.ru_majflt;
   for (auto _ : state) {
-    const std::size_t before = g_heap.load();
+    const std::int64_t before = g_heap.load();
     g_peak.store(before);
     Result<DecodedMesh> mesh = decode(f.stream.bytes, options);
     if (!mesh.ok()) {
@@ -127,6 +157,11 @@ void run_decode(benchmark::State& state, bool dense, bool flatness = false) {
     peak_per_vertex = static_cast<double>(g_peak.load() - before) / static_cast<double>(vertices);
     benchmark::DoNotOptimize(mesh);
   }
+  // Page faults per decode: first touches of memory the allocator had given
+  // back to the system, a large part of the time on a virtual machine.
+  getrusage(RUSAGE_SELF, &usage);
+  state.counters["faults"] = static_cast<double>(usage.ru_minflt + usage.ru_majflt - faults_before) /
+                             static_cast<double>(state.iterations());
   if (dense) state.counters["bytes"] = static_cast<double>(f.stream.bytes.size());
   state.counters["vertices"] = static_cast<double>(vertices);
   state.counters["vertices/s"] = benchmark::Counter(static_cast<double>(vertices), benchmark::Counter::kIsIterationInvariantRate);

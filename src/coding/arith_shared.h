@@ -42,23 +42,36 @@ inline constexpr int kProbBits = 16;
 inline constexpr std::uint32_t kProbOne = 1u << kProbBits;
 inline constexpr std::uint32_t kMinProb = 512;
 inline constexpr int kMaxAdaptShift = 9;
-inline constexpr std::uint16_t kCountLimit = 1022;
+// The count stops where the shift stops growing: floor(log2(count + 2))
+// reaches kMaxAdaptShift at count = 2^kMaxAdaptShift - 2.
+inline constexpr std::uint16_t kCountSaturated = (1u << kMaxAdaptShift) - 2;
 inline constexpr std::uint32_t kTopValue = 1u << 24;
 
 // The probability (in 1/65536) that the next bit is 0; adapts after each bit
-// at rate 2^-shift, shift = floor(log2(count + 2)) clamped to [1, 9].
+// at rate 2^-shift, shift = floor(log2(count + 2)) clamped to [1, 9], count
+// the bits seen before this one (kept only up to kCountSaturated).
 // The state keeps 8 more bits than the coded probability p0, so that slow
 // updates of small probabilities do not round to nothing.
 struct BitModel {
   std::uint32_t state = (kProbOne / 2) << 8;
   std::uint16_t p0 = kProbOne / 2;
   std::uint16_t count = 0;
+  // Per coded symbol on both sides: written so that a saturated model (most
+  // of them, in a long stream) costs one predictable branch, and each
+  // direction tests only the bound it can cross.
   void update(int bit) {
-    const int shift = std::clamp(static_cast<int>(std::bit_width(static_cast<unsigned>(count) + 2u)) - 1, 1, kMaxAdaptShift);
-    if (count < kCountLimit) ++count;
-    if (bit) state -= state >> shift;
-    else state += ((kProbOne << 8) - state) >> shift;
-    state = std::clamp(state, kMinProb << 8, (kProbOne - kMinProb) << 8);
+    int shift = kMaxAdaptShift;
+    if (count < kCountSaturated) {
+      shift = static_cast<int>(std::bit_width(static_cast<unsigned>(count) + 2u)) - 1;  // in [1, kMaxAdaptShift)
+      ++count;
+    }
+    if (bit) {
+      state -= state >> shift;
+      if (state < kMinProb << 8) state = kMinProb << 8;
+    } else {
+      state += ((kProbOne << 8) - state) >> shift;
+      if (state > (kProbOne - kMinProb) << 8) state = (kProbOne - kMinProb) << 8;
+    }
     p0 = static_cast<std::uint16_t>(state >> 8);
   }
 };

@@ -61,8 +61,8 @@ ZerotreeDecoded decode_zerotree(const ZerotreeLayout& layout, std::span<const st
   // pass lists and the growth slack of the others (up to half of them) now,
   // one vector at a time, before the decoder builds its output beside them.
   for (ComponentState& c : out.state.comp) {
-    std::vector<std::uint32_t>().swap(c.lip);
-    std::vector<LisEntry>().swap(c.lis);
+    PodVector<std::uint32_t>().swap(c.lip);
+    PodVector<LisEntry>().swap(c.lis);
     c.nodes.shrink_to_fit();
     c.lsp.shrink_to_fit();
   }

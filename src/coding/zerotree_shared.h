@@ -40,6 +40,7 @@
 
 #include "coding/arith_shared.h"
 #include "coding/edge_tree.h"
+#include "core/pod_vector.h"
 
 namespace nmc::detail {
 
@@ -55,10 +56,15 @@ struct ZtNode {
   std::uint32_t first_child = kNoNode; // children are consecutive
   std::uint32_t lsp = kNoNode;         // its LSP entry once significant
   std::uint8_t level = 0;
-  std::uint8_t boundary = 0;
-  std::uint8_t significant = 0;
+  std::uint8_t boundary : 1 = 0;
+  std::uint8_t significant : 1 = 0;
   std::uint8_t num_children = 0;
+  // Significant children so far: the LIP context of a child counts its
+  // significant siblings, and a child being coded is itself insignificant,
+  // so this is that count without visiting the siblings.
+  std::uint8_t sig_children = 0;
 };
+static_assert(sizeof(ZtNode) == 16);
 
 // A significant node's magnitude state lives in its LSP entry rather than in
 // the node, so that the refinement pass (every significant node at every
@@ -84,11 +90,13 @@ struct LisEntry {
   std::uint8_t type_b;
 };
 
+// The arrays grow one element at a time to sizes known only at the end:
+// PodVector grows them without a copy where realloc can (core/pod_vector.h).
 struct ComponentState {
-  std::vector<ZtNode> nodes;
-  std::vector<std::uint32_t> lip;
-  std::vector<LspEntry> lsp;
-  std::vector<LisEntry> lis;
+  PodVector<ZtNode> nodes;
+  PodVector<std::uint32_t> lip;
+  PodVector<LspEntry> lsp;
+  PodVector<LisEntry> lis;
   std::size_t lsp_before = 0;
   ComponentContexts ctx;
 };
@@ -127,7 +135,7 @@ struct ZerotreeState {
       c.lip.resize(roots);
       for (std::size_t r = 0; r < roots; ++r) {
         ZtNode& n = c.nodes[r];
-        n.boundary = layout.root_boundary[r];
+        n.boundary = layout.root_boundary[r] & 1u;
         c.lip[r] = static_cast<std::uint32_t>(r);
         if (has_children(0)) c.lis.push_back({static_cast<std::uint32_t>(r), 0});
       }
@@ -165,7 +173,7 @@ RunResult run_zerotree(ZerotreeState& s, Io& io) {
     if (node.parent != kNoNode) {
       const ZtNode& p = c.nodes[node.parent];
       parent_sig = p.significant;
-      for (std::uint32_t k = 0; k < p.num_children; ++k) siblings += c.nodes[p.first_child + k].significant;
+      siblings = p.sig_children;
     }
     return c.ctx.lip[level_ctx(node.level)][parent_sig][std::min(siblings, 2)];
   };
@@ -180,6 +188,7 @@ RunResult run_zerotree(ZerotreeState& s, Io& io) {
     if (io.stop()) return false;
     ZtNode& node = c.nodes[id];
     node.significant = 1;
+    if (node.parent != kNoNode) ++c.nodes[node.parent].sig_children;
     node.lsp = static_cast<std::uint32_t>(c.lsp.size());
     c.lsp.push_back({id, 1u << n, static_cast<std::int8_t>(n), node.level, static_cast<std::uint8_t>(negative)});
     return true;
@@ -215,7 +224,7 @@ RunResult run_zerotree(ZerotreeState& s, Io& io) {
           ZtNode child;
           child.parent = id;
           child.level = static_cast<std::uint8_t>(level + 1);
-          child.boundary = static_cast<std::uint8_t>(slot <= 1 ? c.nodes[id].boundary : 0);
+          child.boundary = slot <= 1 ? c.nodes[id].boundary : 0u;
           c.nodes.push_back(child);
         }
         c.nodes[id].first_child = first;

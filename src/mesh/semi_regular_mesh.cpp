@@ -28,7 +28,7 @@ Result<SemiRegularMesh> SemiRegularMesh::from_base(const TriangleMesh& base) {
   SemiRegularMesh mesh;
   mesh.num_base_vertices_ = nv;
   Level level0;
-  level0.corners = base.triangles;
+  level0.corners.assign(base.triangles.begin(), base.triangles.end());
   level0.twins.assign(nf, {kNoIndex, kNoIndex, kNoIndex});
   level0.boundary.assign(nf, 0);
 
@@ -297,7 +297,8 @@ std::vector<std::uint32_t> SemiRegularMesh::canonicalize() {
   const std::size_t nv = num_vertices(), v0 = num_base_vertices_;
   std::vector<std::uint32_t> old_to_new(nv, kNoIndex);
   for (std::uint32_t v = 0; v < v0; ++v) old_to_new[v] = v;
-  std::vector<std::uint32_t> new_parent_edge(nv - v0, kNoIndex);
+  detail::PodVector<std::uint32_t> new_parent_edge;
+  new_parent_edge.assign(nv - v0, kNoIndex);
   auto next_vertex = static_cast<std::uint32_t>(v0);
   std::vector<std::uint32_t> old_face(num_faces(0)), new_face, next_old;
   std::vector<bool> visited;
@@ -344,7 +345,7 @@ std::vector<std::uint32_t> SemiRegularMesh::canonicalize() {
     }
     Level& nxt = levels_[static_cast<std::size_t>(level) + 1];
     // first_child now holds, per new face, its old first child.
-    std::vector<std::uint32_t> group_parent;
+    detail::PodVector<std::uint32_t> group_parent;
     group_parent.reserve(nxt.corners.size() / 4);
     next_old.clear();
     next_old.reserve(nxt.corners.size());
@@ -366,7 +367,9 @@ std::vector<std::uint32_t> SemiRegularMesh::canonicalize() {
     old_face.swap(next_old);
   }
   {
-    std::vector<std::uint8_t> birth(nv), flags(nv);
+    detail::PodVector<std::uint8_t> birth, flags;
+    birth.resize(nv);
+    flags.resize(nv);
     for (std::size_t v = 0; v < nv; ++v) {
       birth[old_to_new[v]] = birth_[v];
       flags[old_to_new[v]] = vertex_flags_[v];

@@ -37,6 +37,7 @@
 #include <span>
 #include <vector>
 
+#include "core/pod_vector.h"
 #include "nmc/mesh.h"
 #include "nmc/status.h"
 
@@ -182,11 +183,11 @@ class SemiRegularMesh {
   static constexpr int kRingShift = 4;
 
   struct Level {
-    std::vector<Triangle> corners;
-    std::vector<std::array<std::uint32_t, 3>> twins;  // edge k's twin as face << 2 | k', or kNoIndex
-    std::vector<std::uint8_t> boundary;      // bit k: edge k lies on the mesh boundary
-    std::vector<std::uint32_t> first_child;  // sized lazily when the next level appears
-    std::vector<std::uint32_t> group_parent; // level > 0: parent of faces 4g..4g+3
+    detail::PodVector<Triangle> corners;
+    detail::PodVector<std::array<std::uint32_t, 3>> twins;  // edge k's twin as face << 2 | k', or kNoIndex
+    detail::PodVector<std::uint8_t> boundary;      // bit k: edge k lies on the mesh boundary
+    detail::PodVector<std::uint32_t> first_child;  // sized lazily when the next level appears
+    detail::PodVector<std::uint32_t> group_parent; // level > 0: parent of faces 4g..4g+3
   };
 
   std::uint32_t new_vertex(int level, EdgeRef parent, bool boundary);
@@ -205,9 +206,9 @@ class SemiRegularMesh {
 
   std::vector<Level> levels_;
   std::size_t num_base_vertices_ = 0;
-  std::vector<std::uint8_t> birth_;
-  std::vector<std::uint32_t> parent_edge_;  // odd vertices: face << 2 | k
-  std::vector<std::uint8_t> vertex_flags_;
+  detail::PodVector<std::uint8_t> birth_;
+  detail::PodVector<std::uint32_t> parent_edge_;  // odd vertices: face << 2 | k
+  detail::PodVector<std::uint8_t> vertex_flags_;
   std::vector<std::uint16_t> base_valence_;
 };
 
