@@ -2,6 +2,7 @@
 // empirical entropy.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -87,6 +88,36 @@ TEST(ArithCoder, SizeWithinEntropyMargin) {
     const double coded = 8.0 * static_cast<double>(encode_bits(bits, 1).size());
     const double h = entropy_bits(bits);
     EXPECT_LE(coded, h * 1.01 + 32) << "p = " << p << " entropy " << h;
+  }
+}
+
+// The model update follows FORMAT.md section 2.3 to the bit: a reference
+// written from its four steps (k counted to 1022, sigma clamped to [1, 9],
+// s clamped after the step) agrees with BitModel::update on every state of
+// long runs of skewed, balanced and constant bits, past the saturation.
+TEST(ArithCoder, ModelUpdateFollowsTheFormat) {
+  struct Reference {
+    std::uint32_t s = 1u << 23;
+    std::uint32_t k = 0;
+    void update(int b) {
+      const int log2k = static_cast<int>(std::floor(std::log2(static_cast<double>(k) + 2.0)));
+      const int sigma = std::min(9, std::max(1, log2k));
+      k = std::min(k + 1, 1022u);
+      if (b == 0) s += ((1u << 24) - s) >> sigma;
+      else s -= s >> sigma;
+      s = std::clamp(s, 512u << 8, (65536u - 512u) << 8);
+    }
+  };
+  for (double p : {0.5, 0.1, 0.001, 0.0, 1.0}) {
+    const std::vector<int> bits = random_bits(3000, p, 7);
+    BitModel model;
+    Reference ref;
+    for (std::size_t i = 0; i < bits.size(); ++i) {
+      model.update(bits[i]);
+      ref.update(bits[i]);
+      ASSERT_EQ(model.state, ref.s) << "p = " << p << ", bit " << i;
+      ASSERT_EQ(model.p0, ref.s >> 8) << "p = " << p << ", bit " << i;
+    }
   }
 }
 
