@@ -17,6 +17,16 @@ if [[ "${BENCH_MICRO:-1}" != 0 ]]; then
     echo "== $(basename "$b")"
     "$b" --benchmark_counters_tabular=true
   done
+  # The decodes again with the allocator policy the nmc command sets
+  # (apps/cli/main.cpp: freed memory kept, blocks up to 32 MiB from the
+  # heap), here through glibc's tunables: without it, each decode faults in
+  # its memory afresh (the "faults" column), at about 9 us a page on the
+  # project's virtual machines.
+  if [[ -x "$dir/codec_bench" ]]; then
+    echo "== codec_bench, decodes, allocator keeping freed memory (as nmc)"
+    GLIBC_TUNABLES=glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=1073741824 \
+      "$dir/codec_bench" --benchmark_filter='BM_Decode' --benchmark_counters_tabular=true
+  fi
 fi
 if [[ ! -d "$meshes" ]]; then
   echo "bench: $meshes is absent: no rate-distortion curves (they need the shared meshes)" >&2

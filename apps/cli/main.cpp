@@ -3,6 +3,10 @@
 // error handling (no exception or abort escapes main).
 #include <CLI/CLI.hpp>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <exception>
 #include <iostream>
 #include <map>
@@ -18,7 +22,23 @@ constexpr const char* kExitCodesHelp =
     "Exit codes: 0 ok, 1 usage error, 2 cannot read or parse input, 3 unsupported format or\n"
     "feature, 4 cannot write output, 5 mesh unsuitable for the operation, 70 internal error.";
 
+// The allocator policy of a process that runs one job (glibc): blocks of up
+// to 32 MiB come from the heap instead of their own mappings, and freed
+// memory is kept, so that each stage reuses the pages the one before it
+// touched rather than faulting in fresh ones. A fresh page is expensive on
+// a virtual machine (9 us per 4 KiB measured on the project's machines):
+// decoding venus's stream took 7,170 page faults and 136-142 ms of CPU with
+// glibc's defaults, 4,270 and 97-103 ms this way (docs/RESULTS.md section 4).
+// The library sets no policy of its own: this is the application's choice.
+void keep_freed_memory() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest accepted value on 64-bit
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+}
+
 int run(int argc, char** argv) {
+  keep_freed_memory();
   CLI::App app{"nmc: progressive compression of dense triangle meshes with normal meshes", "nmc"};
   app.footer(kExitCodesHelp);
   app.require_subcommand(1);
