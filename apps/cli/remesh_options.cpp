@@ -24,6 +24,9 @@ void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string
       "--no-fit", [&options](std::int64_t) { options.fit = false; },
       prefix + "keep every vertex where piercing put it (on the input): no least-squares normal offsets of the "
                "free vertices");
+  app.add_flag_function(
+      "--no-unfold", [&options](std::int64_t) { options.unfold = false; },
+      prefix + "no fold repair: leave a new vertex where piercing or its fallback put it even if it turns faces over");
   // The default is the caller's: remesh for nmc remesh, coding elsewhere.
   // `options` outlives the parse (it lives in the command's argument struct).
   app.add_option_function<std::string>(
@@ -52,7 +55,8 @@ nlohmann::json remesh_stats_json(const RemeshStats& s, BaseChoice choice) {
           {"split_bowties", s.split_bowties},
           {"folded_faces", s.folded_faces},
           {"flipped_faces", s.flipped_faces},
-          {"fit_vertices", s.fit_vertices}};
+          {"fit_vertices", s.fit_vertices},
+          {"unfolded_vertices", s.unfolded_vertices}};
 }
 
 }  // namespace nmc::cli

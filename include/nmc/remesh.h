@@ -15,7 +15,11 @@
 // the line through its Butterfly prediction along the frame normal (the very
 // functions of the wavelet transform) with the input, accepted when its
 // parameter lies inside the edge's two faces without folding them; else the
-// surface point at the parametric midpoint (a non-normal vertex). Last,
+// surface point at the parametric midpoint (a non-normal vertex). A new
+// vertex (from level 3) whose output triangles turn over against the input's
+// normal moves, if that turns fewer, to another hit of its line or to a
+// nearby input point (then non-normal), with a parameter of its own that
+// keeps its split diamond unfolded (RemeshOptions::unfold). Last,
 // the fit (src/remesh/normal_fit.h, RemeshOptions::fit) moves each interior
 // odd vertex along its frame normal to the least-squares offset against the
 // input, re-synthesizing the hierarchy so that every detail keeps its
@@ -52,6 +56,7 @@ struct RemeshOptions {
   std::size_t max_vertices = 0;   // vertex budget; 0: 1.49 x the input's referenced vertices
   bool pierce = true;             // false: every new vertex at its parametric midpoint (MAPS-style remesh)
   bool fit = true;                // least-squares normal offsets (see above; with pierce only); false: vertices on the input
+  bool unfold = true;             // fold repair: a new vertex that turns its faces over moves (see above; with pierce only)
   bool quiet = true;              // progress on stderr
   Status validate() const;
 };
@@ -68,6 +73,9 @@ struct RemeshStats {
   // Remesh faces turned more than 90° from the input's (smoothed) normal at
   // the nearest input point (none expected).
   std::size_t flipped_faces = 0;
+  // Vertices the fold repair moved (to another hit of their line, or off it,
+  // then non-normal), counted over the candidate remesh that was kept.
+  std::size_t unfolded_vertices = 0;
   // The fit: vertices it moved (0: no fit, or not kept because it did not
   // measure closer), and how far (absolute, from the pierced positions).
   std::size_t fit_vertices = 0;

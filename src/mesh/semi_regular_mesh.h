@@ -171,6 +171,12 @@ class SemiRegularMesh {
   // The same, taking over `positions` (no copy) and sizing the triangles
   // exactly (a counting pass), for callers that bound their peak memory.
   TriangleMesh extract(std::vector<Vec3d>&& positions) const;
+  // The triangles extract() makes of leaf face f of `level` (f itself, or
+  // its closure around the midpoints its neighbours' splits put on its
+  // edges), appended to `out`. \pre f is not split.
+  void leaf_triangles(int level, std::uint32_t f, std::vector<Triangle>& out) const {
+    close_leaf(level, f, out, num_levels());
+  }
   TriangleMesh extract_level(int level, std::span<const Vec3d> positions) const;
 
   // Bytes held by the hierarchy (not counting positions).

@@ -29,6 +29,9 @@ class InputSurface {
   // normals interpolated over the nearest triangle (not normalized; zero
   // where no triangle is found). A scan's own tiny folds do not turn it.
   Vec3d smoothed_normal(Vec3d p, std::uint32_t& hint) const;
+  // The input triangle a hint names (after a query), or kNoTriangle.
+  static constexpr std::uint32_t kNoTriangle = detail::NearestTriangleQuery::kNoTriangle;
+  std::uint32_t triangle(std::uint32_t hint) const { return query_->mesh_triangle(hint); }
 
  private:
   InputSurface() = default;

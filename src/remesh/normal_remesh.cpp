@@ -72,6 +72,18 @@ constexpr double kMaxDetailRatio = 1.0;
 // ... provided the line through the prediction meets the surface within this
 // times the edge length.
 constexpr double kMaxHitRatio = 0.5;
+
+// Fold repair (Remesher::unfold): it starts at vertices of level
+// kUnfoldMinLevel, and moves a vertex at most kUnfoldMaxMove times its parent
+// edge's length. Measured (remesh table, 2026-12-20, against no repair):
+// from level 3 and unlimited, flipped faces fell on 14 of 15 meshes but
+// fandisk's non-normal fraction rose 9.3 -> 12.0 % (moved parameters make
+// more of the finer levels fall back); from level 4, feline chose another
+// base and kept 468 flips; from level 3 within 0.5 edge: 13 shared meshes
+// 2,587 -> 2,121 flips, fandisk 9.9 % non-normal, PSNR within 0.05 dB
+// except feline +0.46, fandisk +0.25 (RESULTS section 3).
+constexpr int kUnfoldMinLevel = 3;
+constexpr double kUnfoldMaxMove = 0.5;
 // Automatic base size: candidates as multiples of sqrt(V), and the samples
 // per direction of the error that chooses among them. 1.3 was added on
 // 2026-12-17, when every shared mesh chose the largest of the others (0.8):
@@ -420,6 +432,11 @@ class Remesher {
   bool place_on_boundary(std::uint32_t v, std::uint32_t base_face, Vec2 pa, Vec2 pb, Vec2 pc, const Vec3d& s,
                          const Frame& frame);
   bool children_folded(int level, std::uint32_t f) const;
+  // Fold repair of a new vertex (see the definition).
+  void fan_triangles(std::uint32_t v, std::vector<Triangle>& out);
+  int flipped_count(const std::vector<Triangle>& triangles) const;
+  void unfold(std::uint32_t v);
+  std::optional<BaseParam> diamond_parameter(std::uint32_t v, const Triangle& t, std::array<double, 3> w) const;
   // The surface point of parameter q: on the input triangle whose chart
   // image contains q, or (holes of the charts around base vertices) the
   // nearest point of the triangle that comes closest; *in_hole says which.
@@ -444,11 +461,12 @@ class Remesher {
   std::vector<std::vector<std::vector<std::uint32_t>>> points_;
   Stencil scratch_;
   std::vector<RayCaster::Hit> hits_;
+  std::vector<Triangle> fan_, closure_;
 
  public:
   // Diagnostics (NMC_REMESH_DEBUG=1 prints them).
   std::size_t no_chart_ = 0, no_hit_ = 0, hit_outside_ = 0, hit_unmapped_ = 0, bad_children_ = 0, kept_prediction_ = 0;
-  std::size_t on_boundary_ = 0;
+  std::size_t on_boundary_ = 0, unfolded_ = 0;
 };
 
 // The surface point whose parameter is q (chart of base_face): the input
@@ -656,6 +674,169 @@ bool Remesher::place_on_boundary(std::uint32_t v, std::uint32_t base_face, Vec2 
   return true;
 }
 
+// The output triangles around v as they stand: the children of the faces
+// on either side of its parent edge that are split (corner children k and
+// k+1 and the centre, for the edge's index k in that face), and the closure
+// triangles at v of a side face that is still a leaf.
+void Remesher::fan_triangles(std::uint32_t v, std::vector<Triangle>& out) {
+  out.clear();
+  const int level = mesh_.birth_level(v) - 1;
+  const EdgeRef e = mesh_.parent_edge(v);
+  auto add = [&](EdgeRef side) {
+    const std::uint32_t c = mesh_.first_child(level, side.face);
+    if (c != kNoIndex) {
+      for (std::uint32_t child : {c + side.k, c + static_cast<std::uint32_t>(next3(side.k)), c + 3})
+        out.push_back(mesh_.corners(level + 1, child));
+      return;
+    }
+    closure_.clear();
+    mesh_.leaf_triangles(level, side.face, closure_);
+    for (const Triangle& t : closure_)
+      if (t[0] == v || t[1] == v || t[2] == v) out.push_back(t);
+  };
+  add(e);
+  const EdgeRef o = mesh_.opposite(level, e);
+  if (o.valid()) add(o);
+}
+
+// Triangles of the list turned over: normal more than 90 degrees from the
+// input's smoothed normal at the input point nearest the centroid, the test
+// of the remesh's flipped-face count (count_flipped_faces).
+int Remesher::flipped_count(const std::vector<Triangle>& triangles) const {
+  const std::vector<Vec3d>& pos = *positions_;
+  int flipped = 0;
+  for (const Triangle& t : triangles) {
+    const Vec3d a = pos[t[0]], b = pos[t[1]], c = pos[t[2]];
+    std::uint32_t hint = kNoIndex;
+    flipped += dot(cross(b - a, c - a), surface_->smoothed_normal((a + b + c) / 3.0, hint)) < 0;
+  }
+  return flipped;
+}
+
+// The parameter of the input point with barycentrics w in input triangle
+// t, as a position for new vertex v: w combined over the chart points of t's
+// corners, provided it keeps the four triangles of v's split diamond
+// positively oriented in the chart (the rule a pierced hit obeys, place()).
+std::optional<BaseParam> Remesher::diamond_parameter(std::uint32_t v, const Triangle& t, std::array<double, 3> w) const {
+  const int level = mesh_.birth_level(v) - 1;
+  const EdgeRef e = mesh_.parent_edge(v);
+  const std::uint32_t base_face = root(level, e.face);
+  const Triangle& tf = mesh_.corners(level, e.face);
+  const std::optional<Vec2> pa = vertex_in_chart(base_face, tf[e.k]), pb = vertex_in_chart(base_face, tf[next3(e.k)]),
+                            pc = vertex_in_chart(base_face, tf[next3(next3(e.k))]);
+  const EdgeRef o = mesh_.opposite(level, e);
+  std::optional<Vec2> pd;
+  if (o.valid()) pd = vertex_in_chart(base_face, mesh_.corners(level, o.face)[next3(next3(o.k))]);
+  if (!pa || !pb || !pc || (o.valid() && !pd)) return std::nullopt;
+  const std::optional<Vec2> q0 = input_in_chart(base_face, t[0]), q1 = input_in_chart(base_face, t[1]),
+                            q2 = input_in_chart(base_face, t[2]);
+  if (!q0 || !q1 || !q2) return std::nullopt;
+  for (double& x : w) x = std::clamp(x, 0.0, 1.0);
+  const double sw = w[0] + w[1] + w[2];
+  if (!(sw > 0)) return std::nullopt;
+  const Vec2 q = (1.0 / sw) * (w[0] * *q0 + w[1] * *q1 + w[2] * *q2);
+  const double margin = 1e-3 * std::abs(orient(*pa, *pb, *pc));
+  bool ok = orient(*pa, q, *pc) > margin && orient(q, *pb, *pc) > margin;
+  if (o.valid()) ok = ok && orient(*pb, q, *pd) > margin && orient(q, *pa, *pd) > margin;
+  if (!ok) return std::nullopt;
+  return charts_.from_chart(base_face, q);
+}
+
+// Fold repair. A new vertex whose output triangles turn over (most are
+// fallbacks placed at a parametric midpoint where the parameterization is
+// folded or compressed; their descendants inherit the fold) moves to the
+// candidate that turns fewest of them, if that is fewer than now:
+// 1. the other hits of its piercing line, nearest first: it stays normal
+//    (an input with thin parts can have its nearest hit on the wrong sheet);
+// 2. the input point nearest its Butterfly prediction, and the one nearest
+//    the centroid of its fan's other corners: it becomes non-normal.
+// Every candidate takes its own parameter, which must keep the split diamond
+// unfolded in the chart (diamond_parameter), so that finer levels are
+// pierced and parameterized from where the vertex is. Run as each split's
+// vertices are placed, so that finer levels start from the repaired fold;
+// vertices of levels below kUnfoldMinLevel are left alone.
+void Remesher::unfold(std::uint32_t v) {
+  const int level = mesh_.birth_level(v) - 1;
+  if (level + 1 < kUnfoldMinLevel) return;
+  // A boundary vertex stays on the input's boundary curve (place_on_boundary).
+  if (!mesh_.opposite(level, mesh_.parent_edge(v)).valid()) return;
+  fan_triangles(v, fan_);
+  if (fan_.empty()) return;
+  const int before = flipped_count(fan_);
+  if (before == 0) return;
+  std::vector<Vec3d>& pos = *positions_;
+  const Vec3d original = pos[v];
+  const EdgeRef e = mesh_.parent_edge(v);
+  const Vec3d s = butterfly_predict(mesh_, level, e, pos, scratch_);
+  int best = before;
+  Vec3d best_point = original;
+  BaseParam best_param = vparam_[v];
+  bool best_normal = !(*non_normal_)[v];
+  const Triangle& te = mesh_.corners(level, e.face);
+  const double edge = norm(pos[te[next3(e.k)]] - pos[te[e.k]]);
+  auto consider = [&](Vec3d point, const std::optional<BaseParam>& param, bool normal) {
+    if (!param) return;
+    if (norm(point - original) > kUnfoldMaxMove * edge) return;
+    pos[v] = point;
+    const int flipped = flipped_count(fan_);
+    if (flipped < best) {
+      best = flipped;
+      best_point = point;
+      best_param = *param;
+      best_normal = normal;
+    }
+  };
+  // 1. The line's hits (within place()'s reach), nearest first.
+  {
+    const Triangle& tf = mesh_.corners(level, e.face);
+    const Frame frame = local_frame(mesh_, level, e, pos);
+    const double reach = 2.0 * norm(pos[tf[next3(e.k)]] - pos[tf[e.k]]);
+    rays_.hits(s, frame.n, reach, 4, hits_);
+    for (const RayCaster::Hit& h : hits_) {
+      if (best == 0) break;
+      const Triangle& t = in_.triangles[h.face];
+      double tt = 0;
+      std::array<double, 3> w{};
+      if (!intersect_line(s, frame.n, in_.positions[t[0]], in_.positions[t[1]], in_.positions[t[2]], tt, w)) continue;
+      const Vec3d point = s + tt * frame.n;
+      if (norm(point - original) < 1e-12 * reach) continue;  // the hit it has
+      consider(point, diamond_parameter(v, t, w), true);
+    }
+  }
+  // 2. Input points off the line.
+  if (best > 0) {
+    Vec3d ring{};
+    int ring_count = 0;
+    for (const Triangle& t : fan_)
+      for (std::uint32_t w : t)
+        if (w != v) {
+          ring += pos[w];
+          ++ring_count;
+        }
+    for (const Vec3d& target : {s, ring / static_cast<double>(ring_count)}) {
+      std::uint32_t hint = kNoIndex;
+      const Vec3d point = surface_->closest_point(target, hint);
+      const std::uint32_t tri = surface_->triangle(hint);
+      if (tri == InputSurface::kNoTriangle) continue;
+      const Triangle& t = in_.triangles[tri];
+      const Vec3d x0 = in_.positions[t[0]], x1 = in_.positions[t[1]], x2 = in_.positions[t[2]];
+      // Barycentrics of the point (it lies on the triangle): sub-areas
+      // along the triangle's normal.
+      const Vec3d n = cross(x1 - x0, x2 - x0);
+      const double area = dot(n, n);
+      if (!(area > 0)) continue;
+      const double w1 = dot(cross(point - x0, x2 - x0), n) / area, w2 = dot(cross(x1 - x0, point - x0), n) / area;
+      consider(point, diamond_parameter(v, t, {1.0 - w1 - w2, w1, w2}), false);
+    }
+  }
+  pos[v] = best_point;
+  if (best < before) {
+    vparam_[v] = best_param;
+    (*non_normal_)[v] = best_normal ? 0 : 1;
+    ++unfolded_;
+  }
+}
+
 // True when a child of split face f is not positively oriented in the
 // chart of its root (a fold-over of the parameterization).
 bool Remesher::children_folded(int level, std::uint32_t f) const {
@@ -801,6 +982,10 @@ void Remesher::run(std::vector<Vec3d>& positions, std::vector<char>& non_normal,
     non_normal.resize(mesh_.num_vertices());
     vparam_.resize(mesh_.num_vertices());
     for (std::size_t v = vertices_before; v < mesh_.num_vertices(); ++v) place(static_cast<std::uint32_t>(v));
+    // Twice: moving one new vertex changes the faces of its new neighbours.
+    if (surface_ && options_.pierce && options_.unfold)
+      for (int pass = 0; pass < 2; ++pass)
+        for (std::size_t v = vertices_before; v < mesh_.num_vertices(); ++v) unfold(static_cast<std::uint32_t>(v));
     // Faces split by this step (the leaf and its closure) are the parents of
     // the new child groups; hand their points down and queue the children.
     for (int j = 1; j < mesh_.num_levels(); ++j) {
@@ -910,11 +1095,12 @@ Result<RemeshResult> remesh_with_base(const TriangleMesh& input, const CleanMesh
   {
     Remesher remesher(clean.mesh, domain, mesh, options);
     remesher.run(positions, non_normal, result.stats);
+    result.stats.unfolded_vertices = remesher.unfolded_;
     if (std::getenv("NMC_REMESH_DEBUG"))
       std::fprintf(stderr, "remesh debug: no chart %zu, no hit %zu, hit unmapped %zu, hit outside %zu, bad children %zu, "
-                   "kept prediction %zu, on boundary %zu\n",
+                   "kept prediction %zu, on boundary %zu, unfolded %zu\n",
                    remesher.no_chart_, remesher.no_hit_, remesher.hit_unmapped_, remesher.hit_outside_,
-                   remesher.bad_children_, remesher.kept_prediction_, remesher.on_boundary_);
+                   remesher.bad_children_, remesher.kept_prediction_, remesher.on_boundary_, remesher.unfolded_);
   }
   const std::vector<std::uint32_t> old_to_new = mesh.canonicalize();
   auto surface = std::make_shared<SemiRegularSurface>();

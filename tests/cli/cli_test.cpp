@@ -203,7 +203,7 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   EXPECT_EQ(j["base_choice"], "remesh");  // nmc remesh's default
   for (const char* key : {"base_vertices", "base_relaxed", "levels", "vertices", "faces", "non_normal",
                           "non_normal_fraction", "rms_rel", "max_rel", "psnr_db", "seconds", "fit_vertices",
-                          "fit_rms_offset_rel", "fit_max_offset_rel", "flipped_faces"})
+                          "fit_rms_offset_rel", "fit_max_offset_rel", "flipped_faces", "unfolded_vertices"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_TRUE(j["seconds"].contains("fit"));
   const int input_vertices = j["input_vertices"].get<int>();
@@ -225,6 +225,16 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   EXPECT_GE(j["psnr_db"].get<double>(), pierced["psnr_db"].get<double>() + 1.0);
   EXPECT_LE(j["flipped_faces"].get<double>(), 0.01 * j["faces"].get<double>());
   EXPECT_LE(j["flipped_faces"].get<int>(), pierced["flipped_faces"].get<int>() + 2);
+  // The fold repair against none (--no-unfold): measured (Release,
+  // 2026-12-20) 75 against 80 flipped faces, 10 vertices moved, 71.38 dB
+  // both.
+  nlohmann::json folded =
+      run_json("remesh -q --json --no-unfold --metric-samples 20000 --base-vertices 92 " + in + " -o " + dir + "/u.ply");
+  ASSERT_FALSE(folded.is_discarded());
+  EXPECT_EQ(folded["unfolded_vertices"].get<int>(), 0);
+  EXPECT_GT(j["unfolded_vertices"].get<int>(), 0);
+  EXPECT_LT(j["flipped_faces"].get<int>(), folded["flipped_faces"].get<int>());
+  EXPECT_GE(j["psnr_db"].get<double>(), folded["psnr_db"].get<double>() - 0.1);
   nlohmann::json info = run_json("info --json " + dir + "/m.nrm");
   EXPECT_EQ(info["genus"].get<int>(), 1);
   EXPECT_EQ(info["vertices"].get<int>(), j["vertices"].get<int>());
