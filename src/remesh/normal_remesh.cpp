@@ -466,7 +466,7 @@ class Remesher {
  public:
   // Diagnostics (NMC_REMESH_DEBUG=1 prints them).
   std::size_t no_chart_ = 0, no_hit_ = 0, hit_outside_ = 0, hit_unmapped_ = 0, bad_children_ = 0, kept_prediction_ = 0;
-  std::size_t on_boundary_ = 0, unfolded_ = 0;
+  std::size_t on_boundary_ = 0, unfolded_ = 0, nearest_fallback_ = 0;
 };
 
 // The surface point whose parameter is q (chart of base_face): the input
@@ -606,6 +606,21 @@ void Remesher::place(std::uint32_t v) {
       } else if (surface_distance(s) <= kMaxHitRatio * length) {
         pos[v] = s;
         ++kept_prediction_;
+      } else {
+        // Neither: the input point nearest the prediction, which is nearer
+        // to it than the midpoint's point (both lie on the input), so its
+        // detail is smaller. Where this branch kept the midpoint's point,
+        // feline had seven fallbacks of levels 5 and 6 on one point, with
+        // details of 10 to 20 times their edges: decoded before their
+        // neighbours, they made transient spikes (2.4e-2 of the diagonal
+        // between 11 and 15 KB of its Butterfly stream, and two in its Loop
+        // stream). Remesh table, 2026-12-20: flipped faces on the 13 shared
+        // meshes 2,010 -> 1,929, PSNR within 0.11 dB (RESULTS section 3).
+        const Vec3d q = closest_surface_point(s);
+        if (norm(q - s) < norm(pos[v] - s)) {
+          pos[v] = q;
+          ++nearest_fallback_;
+        }
       }
     }
   } else {
@@ -1098,9 +1113,10 @@ Result<RemeshResult> remesh_with_base(const TriangleMesh& input, const CleanMesh
     result.stats.unfolded_vertices = remesher.unfolded_;
     if (std::getenv("NMC_REMESH_DEBUG"))
       std::fprintf(stderr, "remesh debug: no chart %zu, no hit %zu, hit unmapped %zu, hit outside %zu, bad children %zu, "
-                   "kept prediction %zu, on boundary %zu, unfolded %zu\n",
+                   "kept prediction %zu, nearest fallback %zu, on boundary %zu, unfolded %zu\n",
                    remesher.no_chart_, remesher.no_hit_, remesher.hit_unmapped_, remesher.hit_outside_,
-                   remesher.bad_children_, remesher.kept_prediction_, remesher.on_boundary_, remesher.unfolded_);
+                   remesher.bad_children_, remesher.kept_prediction_, remesher.nearest_fallback_, remesher.on_boundary_,
+                   remesher.unfolded_);
   }
   const std::vector<std::uint32_t> old_to_new = mesh.canonicalize();
   auto surface = std::make_shared<SemiRegularSurface>();

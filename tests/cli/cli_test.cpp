@@ -216,7 +216,8 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   EXPECT_LT(j["non_normal_fraction"].get<double>(), 0.07);
   // The normal fit against the pierced remesh (--no-fit): measured (Release,
   // 2026-12-17) 71.38 against 69.17 dB, 7,444 vertices moved, 82 and 81
-  // flipped faces of ~15K (folds of the parameterization, RESULTS §3).
+  // flipped faces of ~15K (folds of the parameterization, RESULTS §3; 91 and
+  // 93 since the fold repair and the fallbacks' nearest point, 2026-12-20).
   nlohmann::json pierced =
       run_json("remesh -q --json --no-fit --metric-samples 20000 --base-vertices 92 " + in + " -o " + dir + "/p.ply");
   ASSERT_FALSE(pierced.is_discarded());
@@ -226,7 +227,7 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   EXPECT_LE(j["flipped_faces"].get<double>(), 0.01 * j["faces"].get<double>());
   EXPECT_LE(j["flipped_faces"].get<int>(), pierced["flipped_faces"].get<int>() + 2);
   // The fold repair against none (--no-unfold): measured (Release,
-  // 2026-12-20) 75 against 80 flipped faces, 10 vertices moved, 71.38 dB
+  // 2026-12-20) 91 against 97 flipped faces, 11 vertices moved, 71.38 dB
   // both.
   nlohmann::json folded =
       run_json("remesh -q --json --no-unfold --metric-samples 20000 --base-vertices 92 " + in + " -o " + dir + "/u.ply");

@@ -286,6 +286,22 @@ TEST(NormalRemesh, NoTwoVerticesCoincide) {
     for (std::size_t j = i + 1; j < order.size() && p[order[j]].x - p[order[i]].x <= 1e-9 * diag; ++j)
       if (norm(p[order[j]] - p[order[i]]) <= 1e-9 * diag) ++close;
   EXPECT_EQ(close, 0u) << "of " << p.size() << " vertices";
+  // No vertex sits more than twice its parent edge from its Butterfly
+  // prediction: a fallback whose parametric midpoint lies that far takes
+  // the input point nearest its prediction instead. Such details, decoded
+  // before their neighbours, were the transient spikes of feline's streams.
+  const SemiRegularMesh& mesh = r->surface->mesh;
+  WaveletCoefficients c = forward_transform(mesh, p, WaveletTransform::Butterfly).value();
+  double worst = 0;
+  for (std::size_t v = mesh.num_base_vertices(); v < p.size(); ++v) {
+    const auto id = static_cast<std::uint32_t>(v);
+    const EdgeRef e = mesh.parent_edge(id);
+    const Triangle& t = mesh.corners(mesh.birth_level(id) - 1, e.face);
+    const double edge = norm(p[t[(e.k + 1) % 3]] - p[t[e.k]]);
+    worst = std::max(worst, norm(c.details[v - mesh.num_base_vertices()]) / edge);
+  }
+  std::printf("largest detail: %.2f times its parent edge\n", worst);
+  EXPECT_LE(worst, 2.0);
 }
 
 // A smooth closed input is almost entirely normal (the torus, measured
