@@ -27,6 +27,7 @@ struct EncodeArgs {
   double target_psnr = 0;
   int quantization_bits = 20;
   bool no_level_weighting = false;
+  bool no_tangent_weighting = false;
   bool keep_tail = false;
   RemeshOptions remesh_options;
   std::size_t metric_samples = 200000;
@@ -145,6 +146,7 @@ int run_encode(const EncodeArgs& args, bool target_given) {
     return report_error(invalid_argument("--target-psnr must be a positive number of dB"));
   options.quantization_bits = args.quantization_bits;
   options.level_weighting = !args.no_level_weighting;
+  options.tangent_weighting = !args.no_tangent_weighting;
   Status valid = options.validate();
   if (!valid.ok()) return report_error(valid);
   if (!ends_with(args.output, ".nmc")) return report_error(invalid_argument("the output must be a .nmc file"));
@@ -279,6 +281,8 @@ Runner add_encode_command(CLI::App& app) {
   app.add_option("--quantization-bits", args->quantization_bits, "Bits per base coordinate, [4, 24]")
       ->capture_default_str();
   app.add_flag("--no-level-weighting", args->no_level_weighting, "Code details without the 2^-level weights");
+  app.add_flag("--no-tangent-weighting", args->no_tangent_weighting,
+               "Code the tangential detail components at full weight (a 1.1 stream) instead of 1/2");
   app.add_option("--remesh", args->remesh,
                  "normal (piercing) | parametric (every new vertex at its parametric midpoint)")
       ->capture_default_str();

@@ -125,6 +125,7 @@ int run_nmc_info(const InfoArgs& args) {
       {"levels", info->levels},
       {"quantization_bits", info->quantization_bits},
       {"level_weighting", info->level_weighting},
+      {"tangent_weighting", info->tangent_weighting},
       {"encoder_cut", info->encoder_cut},
       {"top_plane", info->top_plane},
       {"bbox_min", {info->bbox_min.x, info->bbox_min.y, info->bbox_min.z}},
@@ -150,9 +151,9 @@ int run_nmc_info(const InfoArgs& args) {
     return kExitOk;
   }
   std::printf("%s (progressive stream, version %d.%d)\n", args.input.c_str(), info->version_major, info->version_minor);
-  std::printf("  transform             %s, %d levels, %d quantization bits, level weighting %s\n",
+  std::printf("  transform             %s, %d levels, %d quantization bits, level weighting %s, tangent weighting %s\n",
               transform_name(info->transform), info->levels, info->quantization_bits,
-              info->level_weighting ? "on" : "off");
+              info->level_weighting ? "on" : "off", info->tangent_weighting ? "on" : "off");
   std::printf("  base                  %llu vertices, %llu faces\n", static_cast<unsigned long long>(info->base_vertices),
               static_cast<unsigned long long>(info->base_faces));
   std::printf("  source vertices       %llu (hierarchy %llu)\n", static_cast<unsigned long long>(info->source_vertices),

@@ -36,6 +36,9 @@ struct EncodeOptions {
   int quantization_bits = 20;  // [4, 24]
   // Code details of edge level j as c · 2^-j (L2 ordering of the bitplanes).
   bool level_weighting = true;
+  // Code the tangential components of the details as t / 2 (their error
+  // moves a vertex along the surface, which costs less; format 1.2).
+  bool tangent_weighting = true;
   // Cut the stream to at most this many bytes (0: no limit). InvalidArgument
   // when the header and base alone are larger.
   std::uint64_t max_bytes = 0;
@@ -111,6 +114,7 @@ struct StreamInfo {
   int levels = 0;
   int quantization_bits = 0;
   bool level_weighting = false;
+  bool tangent_weighting = false;
   bool encoder_cut = false;
   int top_plane = -1;
   Vec3d bbox_min, bbox_size;

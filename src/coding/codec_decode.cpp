@@ -127,7 +127,8 @@ Result<DecodedMesh> decode(std::span<const std::uint8_t> bytes, const DecodeOpti
     ZerotreeDecoded zt = decode_zerotree(s.layout, s.payload, s.complete, h.node_budget, false);
     if (zt.result == RunResult::OverBudget) return Status(StatusCode::CorruptStream, "nmc: more tree nodes than declared");
     const double step = h.step();
-    std::vector<NodeValue> values = collect_values(zt.state, step, h.flags & kFlagLevelWeighting);
+    std::vector<NodeValue> values =
+        collect_values(zt.state, step, h.flags & kFlagLevelWeighting, h.flags & kFlagTangentWeighting);
     const Vec3d bbox_min = h.box_min();
     std::vector<Vec3d> base = collect_base(zt.state, bbox_min, step);
     // The node lists are no longer needed: free them before the hierarchy
@@ -176,6 +177,7 @@ Result<StreamInfo> inspect_impl(std::span<const std::uint8_t> bytes, bool payloa
     info.levels = h.depth;
     info.quantization_bits = h.quantization_bits;
     info.level_weighting = h.flags & kFlagLevelWeighting;
+    info.tangent_weighting = h.flags & kFlagTangentWeighting;
     info.encoder_cut = h.flags & kFlagEncoderCut;
     info.top_plane = h.top_plane;
     info.bbox_min = h.box_min();

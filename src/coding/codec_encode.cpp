@@ -92,7 +92,8 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
   h.transform = static_cast<std::uint8_t>(options.transform);
   h.depth = static_cast<std::uint8_t>(mesh.depth());
   h.quantization_bits = static_cast<std::uint8_t>(options.quantization_bits);
-  h.flags = options.level_weighting ? kFlagLevelWeighting : 0;
+  h.flags = static_cast<std::uint8_t>((options.level_weighting ? kFlagLevelWeighting : 0) |
+                                      (options.tangent_weighting ? kFlagTangentWeighting : 0));
   float_bbox(coefficients.scale, h);
   h.source_vertices = surface.source_vertices;
   h.hierarchy_vertices = mesh.num_vertices();
@@ -111,15 +112,18 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
           std::clamp(std::round((coefficients.scale[own_of[d]][c] - bbox_min[c]) / step), 0.0, max_q));
 
   // The detail quantizer, one definition for the closed loop and the trees:
-  // component value x of edge level j -> round(x · 2^-j / step), clamped.
-  // The decoder reads back ±|q| · step / 2^-j (zerotree_decoder.cpp), which
-  // is dequantize() bit for bit, negated: round() and the clamp are odd
-  // functions, so the tangential sign flip of the trees commutes with them.
+  // component c of edge level j, value x -> round(x · w_j · w_c / step),
+  // clamped (w_j = 2^-j, w_c = 1/2 for the tangential components, each when
+  // its weighting is on). The decoder reads back ±|q| · step / (w_j · w_c)
+  // (zerotree_decoder.cpp), which is dequantize() bit for bit, negated:
+  // round() and the clamp are odd functions, so the tangential sign flip of
+  // the trees commutes with them.
   const double pi_max = static_cast<double>((1u << kMaxTopPlane) - 1);
-  auto quantize = [&](double x, int level) {
-    return std::clamp(std::round(x * level_weight(level, options.level_weighting) / step), -pi_max, pi_max);
+  auto weight = [&](int level, int c) {
+    return level_weight(level, options.level_weighting) * component_weight(c, options.tangent_weighting);
   };
-  auto dequantize = [&](double q, int level) { return q * step / level_weight(level, options.level_weighting); };
+  auto quantize = [&](double x, int level, int c) { return std::clamp(std::round(x * weight(level, c) / step), -pi_max, pi_max); };
+  auto dequantize = [&](double q, int level, int c) { return q * step / weight(level, c); };
   // Closed loop: details against the decoder's reconstruction of the
   // quantized coarser levels (wavelet.h), so that with Butterfly every coded
   // vertex of the whole stream is within its own quantization error.
@@ -133,7 +137,7 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
                                                            [&](std::uint32_t, int level, Vec3d d) {
                                                              Vec3d q;
                                                              for (int c = 0; c < 3; ++c)
-                                                               q[c] = dequantize(quantize(d[c], level), level);
+                                                               q[c] = dequantize(quantize(d[c], level, c), level, c);
                                                              return q;
                                                            }));
   }
@@ -162,7 +166,7 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
     tree.children.push_back({kNoNode, kNoNode, kNoNode, kNoNode});
     const double sign = frame_sign(mesh, v, tree_tail(mesh, level, edge));
     for (int c = 0; c < kComponents; ++c) {
-      const double q = quantize(coefficients.details[v - v0][c] * (c == 0 ? 1.0 : sign), level);
+      const double q = quantize(coefficients.details[v - v0][c] * (c == 0 ? 1.0 : sign), level, c);
       tree.q[c].push_back(static_cast<std::int32_t>(q));
       max_mag = std::max(max_mag, static_cast<std::uint32_t>(std::abs(q)));
     }
@@ -213,6 +217,7 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
   zin.checkpoints = checkpoints != nullptr;
   zin.step = step;
   zin.weighting = options.level_weighting;
+  zin.tangent_weighting = options.tangent_weighting;
   zin.bbox_min = bbox_min;
   ZerotreeEncoded zt = encode_zerotree(zin);
 

@@ -67,7 +67,7 @@ Result<ParsedHeader> read_header(std::span<const std::uint8_t> bytes) {
   if (h.quantization_bits < kMinQuantizationBits || h.quantization_bits > kMaxQuantizationBits)
     return corrupt_at(8, "quantization bits " + std::to_string(h.quantization_bits) +
                              range(kMinQuantizationBits, kMaxQuantizationBits));
-  if (h.flags & ~(kFlagLevelWeighting | kFlagEncoderCut)) {
+  if (h.flags & ~(kFlagLevelWeighting | kFlagEncoderCut | kFlagTangentWeighting)) {
     char flags[8];
     std::snprintf(flags, sizeof flags, "0x%02x", static_cast<unsigned>(h.flags));
     return corrupt_at(9, std::string("unknown flags ") + flags);

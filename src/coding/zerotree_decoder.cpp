@@ -72,7 +72,7 @@ ZerotreeDecoded decode_zerotree(const ZerotreeLayout& layout, std::span<const st
   return out;
 }
 
-std::vector<NodeValue> collect_values(const ZerotreeState& state, double step, bool weighting) {
+std::vector<NodeValue> collect_values(const ZerotreeState& state, double step, bool weighting, bool tangent_weighting) {
   // The three components' materialized trees are walked in lockstep, level
   // by level. Within a level, key order is index order, i.e. the order of
   // the parents followed by the slot, and children are stored by slot
@@ -114,7 +114,8 @@ std::vector<NodeValue> collect_values(const ZerotreeState& state, double step, b
         if (n.first_child != kNoNode) children = std::max(children, static_cast<int>(n.num_children));
         if (n.lsp == kNoNode) continue;
         const LspEntry& e = state.comp[c].lsp[n.lsp];
-        const double magnitude = estimate(e.mag, e.plane) * step / level_weight(e.level, weighting);
+        const double magnitude =
+            estimate(e.mag, e.plane) * step / (level_weight(e.level, weighting) * component_weight(c, tangent_weighting));
         out.value[c] = e.negative ? -magnitude : magnitude;
         out.coded = true;
       }

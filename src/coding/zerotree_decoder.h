@@ -28,7 +28,7 @@ ZerotreeDecoded decode_zerotree(const ZerotreeLayout& layout, std::span<const st
 // Dequantization. Quantized detail of edge level j: q = round(c · w_j / step).
 // collect_values() gives the node list of reconstruct.h (key order, with the
 // ancestors of the coded nodes).
-std::vector<NodeValue> collect_values(const ZerotreeState& state, double step, bool weighting);
+std::vector<NodeValue> collect_values(const ZerotreeState& state, double step, bool weighting, bool tangent_weighting);
 std::vector<Vec3d> collect_base(const ZerotreeState& state, Vec3d bbox_min, double step);
 
 }  // namespace nmc::detail

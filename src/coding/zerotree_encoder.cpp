@@ -105,7 +105,7 @@ class EncoderIo {
     cp.bytes = bytes;
     cp.plane = plane;
     cp.planes_completed = planes_;
-    cp.values = collect_values(state_, in_.step, in_.weighting);
+    cp.values = collect_values(state_, in_.step, in_.weighting, in_.tangent_weighting);
     cp.base = collect_base(state_, in_.bbox_min, in_.step);
     out_.checkpoints.push_back(std::move(cp));
   }

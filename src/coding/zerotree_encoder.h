@@ -39,6 +39,7 @@ struct ZerotreeEncoderInput {
   bool checkpoints = false;
   double step = 0;
   bool weighting = true;
+  bool tangent_weighting = true;
   Vec3d bbox_min;
 };
 

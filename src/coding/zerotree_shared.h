@@ -307,4 +307,13 @@ inline double estimate(std::uint32_t mag, int plane) {
 // quantization when weighting is on.
 inline double level_weight(int level, bool weighting) { return weighting ? 1.0 / static_cast<double>(1u << level) : 1.0; }
 
+// Component weight: the tangential components (1, 2) of a detail are
+// multiplied by 1/2 before quantization when tangent weighting is on. A
+// detail's tangential error moves its vertex along the surface, which
+// changes the surface less than the same normal error, so its bits can
+// arrive a plane later (FORMAT.md 2.5).
+inline double component_weight(int component, bool tangent_weighting) {
+  return component != 0 && tangent_weighting ? 0.5 : 1.0;
+}
+
 }  // namespace nmc::detail

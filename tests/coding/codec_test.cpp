@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -81,8 +82,10 @@ TEST(Codec, RoundTripAtFullRateWithinTheQuantizationStep) {
     // The encoder computes each level's details against the decoded coarser
     // level (closed loop), so every vertex is within its own quantization
     // error: per frame component step/2 for the base and 2^j·step/2 for a
-    // detail of edge level j (level weighting), at most sqrt(3)·2^(J-2)·step
-    // as a vector for J = 3 levels. The surfaces then differ by at most that
+    // detail of edge level j (level weighting), twice that for its two
+    // tangential components (tangent weighting), at most
+    // sqrt(1 + 4 + 4)·2^(J-2)·step = 3·2^(J-2)·step as a vector for J = 3
+    // levels (measured up to 2.4 of 6 steps). The surfaces then differ by at most that
     // much. (Open loop, the decoder's frames turned the details of these
     // randomly displaced, partly folded meshes: the molecule's max was 120
     // steps.) The RMS stays below the finest level's step. The decoder
@@ -91,7 +94,7 @@ TEST(Codec, RoundTripAtFullRateWithinTheQuantizationStep) {
     const double step = std::max({info.bbox_size.x, info.bbox_size.y, info.bbox_size.z}) / 65536.0;
     const ErrorReport error = measure_error(original, dec->mesh, quick_metric()).value();
     EXPECT_LE(error.rms, 4.0 * step) << family.name;
-    EXPECT_LE(error.max, std::sqrt(3.0) * 2.0 * step) << family.name;
+    EXPECT_LE(error.max, 3.0 * 2.0 * step) << family.name;
     EXPECT_GT(error.max, 0.0) << family.name;  // quantization happened
   }
 }
@@ -102,6 +105,36 @@ TEST(Codec, EncodingIsDeterministic) {
   EncodeOptions loop;
   loop.transform = CodecTransform::Loop;
   EXPECT_EQ(encode(s, loop).value().bytes, encode(s, loop).value().bytes);
+}
+
+// Tangent weighting (format 1.2, flag bit 2): on by default, off on request
+// (a stream a 1.1 reader reads); both decode to their quantization bound at
+// full rate. At full rate the weighted stream's tangential error may reach
+// twice the unweighted one's, and it needs fewer bytes: on this non-normal
+// surface (random displacements, 16 bits) measured 2,283 against 2,439.
+TEST(Codec, TangentWeightingIsFlaggedAndHalvesTheTangentialPrecision) {
+  SemiRegularSurface s = displaced_surface(test::base_families().front().base, 3, 1.0, 0.05, 3);
+  EncodeOptions on, off;
+  on.quantization_bits = off.quantization_bits = 16;
+  off.tangent_weighting = false;
+  const EncodedStream weighted = encode(s, on).value(), plain = encode(s, off).value();
+  const StreamInfo wi = inspect(weighted.bytes).value(), pi = inspect(plain.bytes).value();
+  EXPECT_TRUE(wi.tangent_weighting);
+  EXPECT_FALSE(pi.tangent_weighting);
+  EXPECT_EQ(wi.version_minor, 2);
+  EXPECT_EQ(weighted.bytes[9] & 4, 4);
+  EXPECT_EQ(plain.bytes[9] & 4, 0);
+  std::printf("bytes: weighted %zu, plain %zu\n", weighted.bytes.size(), plain.bytes.size());
+  EXPECT_LT(weighted.bytes.size(), plain.bytes.size());
+  const TriangleMesh original = s.mesh.extract(s.positions);
+  const double step = std::max({wi.bbox_size.x, wi.bbox_size.y, wi.bbox_size.z}) / 65536.0;
+  for (const EncodedStream* e : {&weighted, &plain}) {
+    const DecodedMesh d = decode(e->bytes, exact_options()).value();
+    const double max = measure_error(original, d.mesh, quick_metric()).value().max;
+    // As RoundTripAtFullRateWithinTheQuantizationStep: 3·2^(J-2)·step
+    // weighted, sqrt(3)·2^(J-2)·step without.
+    EXPECT_LE(max, (e == &weighted ? 3.0 : std::sqrt(3.0)) * 2.0 * step) << (e == &weighted ? "weighted" : "plain");
+  }
 }
 
 // Closed loop: after each complete bitplane round the encoder predicts the
