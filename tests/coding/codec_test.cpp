@@ -346,6 +346,7 @@ TEST(Codec, DISABLED_WriteDecodeFuzzCorpus) {
     double fraction;
     CodecTransform transform;
     int bits;
+    bool tangent_weighting = false;
   };
   const std::vector<Item> items = {
       {"ico_butterfly_adaptive.nmc", make_icosahedron(), 2, 0.5, CodecTransform::Butterfly, 8},
@@ -356,12 +357,17 @@ TEST(Codec, DISABLED_WriteDecodeFuzzCorpus) {
       // (transform 1, now LoopUnlifted); these are the same with transform 2.
       {"torus_loop_lifted.nmc", make_torus(6, 3), 2, 1.0, CodecTransform::Loop, 8},
       {"grid_boundary_loop_lifted.nmc", make_plane_grid(2), 3, 0.5, CodecTransform::Loop, 6},
+      // Format 1.2: tangent weighting (flag bit 2). The streams above were
+      // written without it (1.0 and 1.1 encoders).
+      {"ico_butterfly_tangent.nmc", make_icosahedron(), 2, 0.5, CodecTransform::Butterfly, 8, true},
+      {"torus_loop_lifted_tangent.nmc", make_torus(6, 3), 2, 1.0, CodecTransform::Loop, 8, true},
   };
   for (const Item& item : items) {
     SemiRegularSurface s = displaced_surface(item.base, item.levels, item.fraction, 0.05, 3);
     EncodeOptions eo;
     eo.transform = item.transform;
     eo.quantization_bits = item.bits;
+    eo.tangent_weighting = item.tangent_weighting;
     EncodedStream enc = encode(s, eo).value();
     ASSERT_TRUE(write_file_atomic(std::string(dir) + "/" + item.name, enc.bytes).ok());
   }
