@@ -29,6 +29,12 @@ class InputSurface {
   // normals interpolated over the nearest triangle (not normalized; zero
   // where no triangle is found). A scan's own tiny folds do not turn it.
   Vec3d smoothed_normal(Vec3d p, std::uint32_t& hint) const;
+  // The remesher's flipped-face test: the triangle abc's normal makes more
+  // than 90 degrees with the smoothed normal at the input point nearest its
+  // centroid. A zero-area triangle is not turned over.
+  bool turned_over(Vec3d a, Vec3d b, Vec3d c, std::uint32_t& hint) const {
+    return dot(cross(b - a, c - a), smoothed_normal((a + b + c) / 3.0, hint)) < 0;
+  }
   // The input triangle a hint names (after a query), or kNoTriangle.
   static constexpr std::uint32_t kNoTriangle = detail::NearestTriangleQuery::kNoTriangle;
   std::uint32_t triangle(std::uint32_t hint) const { return query_->mesh_triangle(hint); }

@@ -436,7 +436,18 @@ class Remesher {
   void fan_triangles(std::uint32_t v, std::vector<Triangle>& out);
   int flipped_count(const std::vector<Triangle>& triangles) const;
   void unfold(std::uint32_t v);
-  std::optional<BaseParam> diamond_parameter(std::uint32_t v, const Triangle& t, std::array<double, 3> w) const;
+  // The split diamond of a new vertex's parent edge a->b in the chart of its
+  // root: c the apex of the edge's face, d that of the face across (none on
+  // the boundary). A vertex's parameter must keep the diamond's four
+  // triangles positively oriented (no fold-over).
+  struct Diamond {
+    std::uint32_t base_face;
+    Vec2 a, b, c;
+    std::optional<Vec2> d;
+  };
+  enum class DiamondFit { Inside, Unmapped, Outside };
+  std::optional<Diamond> diamond_of(std::uint32_t v) const;
+  DiamondFit fit_in_diamond(const Diamond& diamond, const Triangle& t, std::array<double, 3> w, Vec2& q) const;
   // The surface point of parameter q: on the input triangle whose chart
   // image contains q, or (holes of the charts around base vertices) the
   // nearest point of the triangle that comes closest; *in_hole says which.
@@ -526,17 +537,13 @@ void Remesher::place(std::uint32_t v) {
     const double reach = 2.0 * norm(pos[b] - pos[a]);
     rays_.hits(s, frame.n, reach, 4, hits_);
     if (hits_.empty()) ++no_hit_;
-    // The four triangles of the split diamond must stay positively oriented
-    // in the chart, with a small margin: no fold-over.
-    const double margin = 1e-3 * std::abs(orient(*pa, *pb, *pc));
+    const Diamond diamond{base_face, *pa, *pb, *pc, pd};
     for (const RayCaster::Hit& h : hits_) {
       const Triangle& t = in_.triangles[h.face];
       double tt = 0;
       std::array<double, 3> w{};
       if (!intersect_line(s, frame.n, in_.positions[t[0]], in_.positions[t[1]], in_.positions[t[2]], tt, w)) continue;
       if (!nearest_hit || std::abs(tt) < std::abs(*nearest_hit)) nearest_hit = tt;
-      for (double& x : w) x = std::clamp(x, 0.0, 1.0);
-      double sw = w[0] + w[1] + w[2];
       // Hits are located through one unfolding where that reaches a corner,
       // else through two (in_chart tries them in that order; the two-step
       // chart overlaps itself around low-valence base vertices, and the
@@ -546,16 +553,13 @@ void Remesher::place(std::uint32_t v) {
       // 4.0 -> 3.0 %, rocker-arm 6.6 -> 4.4 %, streams 2-6 % smaller, PSNR at
       // 4 bpv -0.2 to +0.7 dB (+0.3 on horse and feline), remesh PSNR within
       // 0.05 dB except fandisk (75.8 -> 75.0).
-      std::optional<Vec2> q0 = input_in_chart(base_face, t[0]), q1 = input_in_chart(base_face, t[1]),
-                          q2 = input_in_chart(base_face, t[2]);
-      if (!q0 || !q1 || !q2) {
+      Vec2 p;
+      const DiamondFit fit = fit_in_diamond(diamond, t, w, p);
+      if (fit == DiamondFit::Unmapped) {
         ++hit_unmapped_;
         continue;
       }
-      const Vec2 p = (1.0 / sw) * (w[0] * *q0 + w[1] * *q1 + w[2] * *q2);
-      bool ok = orient(*pa, p, *pc) > margin && orient(p, *pb, *pc) > margin;
-      if (o.valid()) ok = ok && orient(*pb, p, *pd) > margin && orient(p, *pa, *pd) > margin;
-      if (!ok) {
+      if (fit == DiamondFit::Outside) {
         ++hit_outside_;
         continue;
       }
@@ -714,25 +718,21 @@ void Remesher::fan_triangles(std::uint32_t v, std::vector<Triangle>& out) {
   if (o.valid()) add(o);
 }
 
-// Triangles of the list turned over: normal more than 90 degrees from the
-// input's smoothed normal at the input point nearest the centroid, the test
-// of the remesh's flipped-face count (count_flipped_faces).
+// Triangles of the list turned over (InputSurface::turned_over, the test of
+// the remesh's flipped-face count, count_flipped_faces).
 int Remesher::flipped_count(const std::vector<Triangle>& triangles) const {
   const std::vector<Vec3d>& pos = *positions_;
   int flipped = 0;
   for (const Triangle& t : triangles) {
-    const Vec3d a = pos[t[0]], b = pos[t[1]], c = pos[t[2]];
     std::uint32_t hint = kNoIndex;
-    flipped += dot(cross(b - a, c - a), surface_->smoothed_normal((a + b + c) / 3.0, hint)) < 0;
+    flipped += surface_->turned_over(pos[t[0]], pos[t[1]], pos[t[2]], hint);
   }
   return flipped;
 }
 
-// The parameter of the input point with barycentrics w in input triangle
-// t, as a position for new vertex v: w combined over the chart points of t's
-// corners, provided it keeps the four triangles of v's split diamond
-// positively oriented in the chart (the rule a pierced hit obeys, place()).
-std::optional<BaseParam> Remesher::diamond_parameter(std::uint32_t v, const Triangle& t, std::array<double, 3> w) const {
+// The diamond of new vertex v, or none if a corner is not representable in
+// its root's chart.
+std::optional<Remesher::Diamond> Remesher::diamond_of(std::uint32_t v) const {
   const int level = mesh_.birth_level(v) - 1;
   const EdgeRef e = mesh_.parent_edge(v);
   const std::uint32_t base_face = root(level, e.face);
@@ -743,18 +743,27 @@ std::optional<BaseParam> Remesher::diamond_parameter(std::uint32_t v, const Tria
   std::optional<Vec2> pd;
   if (o.valid()) pd = vertex_in_chart(base_face, mesh_.corners(level, o.face)[next3(next3(o.k))]);
   if (!pa || !pb || !pc || (o.valid() && !pd)) return std::nullopt;
-  const std::optional<Vec2> q0 = input_in_chart(base_face, t[0]), q1 = input_in_chart(base_face, t[1]),
-                            q2 = input_in_chart(base_face, t[2]);
-  if (!q0 || !q1 || !q2) return std::nullopt;
+  return Diamond{base_face, *pa, *pb, *pc, pd};
+}
+
+// The chart point q of the input point with barycentrics w (clamped to
+// [0, 1]) in input triangle t, and whether it keeps the diamond's four
+// triangles positively oriented, with a margin of 1e-3 of the face abc's
+// area (Outside if not; Unmapped if a corner of t has no chart point).
+Remesher::DiamondFit Remesher::fit_in_diamond(const Diamond& diamond, const Triangle& t, std::array<double, 3> w,
+                                              Vec2& q) const {
+  const std::optional<Vec2> q0 = input_in_chart(diamond.base_face, t[0]), q1 = input_in_chart(diamond.base_face, t[1]),
+                            q2 = input_in_chart(diamond.base_face, t[2]);
+  if (!q0 || !q1 || !q2) return DiamondFit::Unmapped;
   for (double& x : w) x = std::clamp(x, 0.0, 1.0);
   const double sw = w[0] + w[1] + w[2];
-  if (!(sw > 0)) return std::nullopt;
-  const Vec2 q = (1.0 / sw) * (w[0] * *q0 + w[1] * *q1 + w[2] * *q2);
-  const double margin = 1e-3 * std::abs(orient(*pa, *pb, *pc));
-  bool ok = orient(*pa, q, *pc) > margin && orient(q, *pb, *pc) > margin;
-  if (o.valid()) ok = ok && orient(*pb, q, *pd) > margin && orient(q, *pa, *pd) > margin;
-  if (!ok) return std::nullopt;
-  return charts_.from_chart(base_face, q);
+  if (!(sw > 0)) return DiamondFit::Outside;
+  q = (1.0 / sw) * (w[0] * *q0 + w[1] * *q1 + w[2] * *q2);
+  const Vec2 pa = diamond.a, pb = diamond.b, pc = diamond.c;
+  const double margin = 1e-3 * std::abs(orient(pa, pb, pc));
+  bool ok = orient(pa, q, pc) > margin && orient(q, pb, pc) > margin;
+  if (diamond.d) ok = ok && orient(pb, q, *diamond.d) > margin && orient(q, pa, *diamond.d) > margin;
+  return ok ? DiamondFit::Inside : DiamondFit::Outside;
 }
 
 // Fold repair. A new vertex whose output triangles turn over (most are
@@ -766,7 +775,7 @@ std::optional<BaseParam> Remesher::diamond_parameter(std::uint32_t v, const Tria
 // 2. the input point nearest its Butterfly prediction, and the one nearest
 //    the centroid of its fan's other corners: it becomes non-normal.
 // Every candidate takes its own parameter, which must keep the split diamond
-// unfolded in the chart (diamond_parameter), so that finer levels are
+// unfolded in the chart (fit_in_diamond, as in place()), so that finer levels are
 // pierced and parameterized from where the vertex is. Run as each split's
 // vertices are placed, so that finer levels start from the repaired fold;
 // vertices of levels below kUnfoldMinLevel are left alone.
@@ -774,38 +783,41 @@ void Remesher::unfold(std::uint32_t v) {
   const int level = mesh_.birth_level(v) - 1;
   if (level + 1 < kUnfoldMinLevel) return;
   // A boundary vertex stays on the input's boundary curve (place_on_boundary).
-  if (!mesh_.opposite(level, mesh_.parent_edge(v)).valid()) return;
+  const EdgeRef e = mesh_.parent_edge(v);
+  if (!mesh_.opposite(level, e).valid()) return;
+  // Every candidate needs a parameter inside the diamond.
+  const std::optional<Diamond> diamond = diamond_of(v);
+  if (!diamond) return;
   fan_triangles(v, fan_);
   if (fan_.empty()) return;
   const int before = flipped_count(fan_);
   if (before == 0) return;
   std::vector<Vec3d>& pos = *positions_;
   const Vec3d original = pos[v];
-  const EdgeRef e = mesh_.parent_edge(v);
   const Vec3d s = butterfly_predict(mesh_, level, e, pos, scratch_);
   int best = before;
   Vec3d best_point = original;
   BaseParam best_param = vparam_[v];
   bool best_normal = !(*non_normal_)[v];
-  const Triangle& te = mesh_.corners(level, e.face);
-  const double edge = norm(pos[te[next3(e.k)]] - pos[te[e.k]]);
-  auto consider = [&](Vec3d point, const std::optional<BaseParam>& param, bool normal) {
-    if (!param) return;
+  const Triangle& tf = mesh_.corners(level, e.face);
+  const double edge = norm(pos[tf[next3(e.k)]] - pos[tf[e.k]]);
+  auto consider = [&](Vec3d point, const Triangle& t, std::array<double, 3> w, bool normal) {
+    Vec2 q;
+    if (fit_in_diamond(*diamond, t, w, q) != DiamondFit::Inside) return;
     if (norm(point - original) > kUnfoldMaxMove * edge) return;
     pos[v] = point;
     const int flipped = flipped_count(fan_);
     if (flipped < best) {
       best = flipped;
       best_point = point;
-      best_param = *param;
+      best_param = charts_.from_chart(diamond->base_face, q);
       best_normal = normal;
     }
   };
   // 1. The line's hits (within place()'s reach), nearest first.
   {
-    const Triangle& tf = mesh_.corners(level, e.face);
     const Frame frame = local_frame(mesh_, level, e, pos);
-    const double reach = 2.0 * norm(pos[tf[next3(e.k)]] - pos[tf[e.k]]);
+    const double reach = 2.0 * edge;
     rays_.hits(s, frame.n, reach, 4, hits_);
     for (const RayCaster::Hit& h : hits_) {
       if (best == 0) break;
@@ -815,7 +827,7 @@ void Remesher::unfold(std::uint32_t v) {
       if (!intersect_line(s, frame.n, in_.positions[t[0]], in_.positions[t[1]], in_.positions[t[2]], tt, w)) continue;
       const Vec3d point = s + tt * frame.n;
       if (norm(point - original) < 1e-12 * reach) continue;  // the hit it has
-      consider(point, diamond_parameter(v, t, w), true);
+      consider(point, t, w, true);
     }
   }
   // 2. Input points off the line.
@@ -841,7 +853,7 @@ void Remesher::unfold(std::uint32_t v) {
       const double area = dot(n, n);
       if (!(area > 0)) continue;
       const double w1 = dot(cross(point - x0, x2 - x0), n) / area, w2 = dot(cross(x1 - x0, point - x0), n) / area;
-      consider(point, diamond_parameter(v, t, {1.0 - w1 - w2, w1, w2}), false);
+      consider(point, t, {1.0 - w1 - w2, w1, w2}, false);
     }
   }
   pos[v] = best_point;
@@ -1070,16 +1082,14 @@ Status RemeshOptions::validate() const {
 
 namespace {
 
-// Remesh faces whose normal makes more than 90° with the input's smoothed
-// normal (InputSurface::smoothed_normal) at the input point nearest their
-// centroid (the remesh must have none). Zero-area faces do not count.
+// Remesh faces turned over against the input (InputSurface::turned_over:
+// more than 90° from its smoothed normal at the input point nearest their
+// centroid; the remesh must have none). Zero-area faces do not count.
 std::size_t count_flipped_faces(const InputSurface& input, const TriangleMesh& remesh) {
   std::size_t flipped = 0;
   std::uint32_t hint = kNoIndex;
-  for (const Triangle& t : remesh.triangles) {
-    const Vec3d a = remesh.positions[t[0]], b = remesh.positions[t[1]], c = remesh.positions[t[2]];
-    flipped += dot(cross(b - a, c - a), input.smoothed_normal((a + b + c) / 3.0, hint)) < 0;
-  }
+  for (const Triangle& t : remesh.triangles)
+    flipped += input.turned_over(remesh.positions[t[0]], remesh.positions[t[1]], remesh.positions[t[2]], hint);
   return flipped;
 }
 
