@@ -119,9 +119,7 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
   // round() and the clamp are odd functions, so the tangential sign flip of
   // the trees commutes with them.
   const double pi_max = static_cast<double>((1u << kMaxTopPlane) - 1);
-  auto weight = [&](int level, int c) {
-    return level_weight(level, options.level_weighting) * component_weight(c, options.tangent_weighting);
-  };
+  auto weight = [&](int level, int c) { return detail_weight(level, c, options.level_weighting, options.tangent_weighting); };
   auto quantize = [&](double x, int level, int c) { return std::clamp(std::round(x * weight(level, c) / step), -pi_max, pi_max); };
   auto dequantize = [&](double q, int level, int c) { return q * step / weight(level, c); };
   // Closed loop: details against the decoder's reconstruction of the

@@ -316,4 +316,11 @@ inline double component_weight(int component, bool tangent_weighting) {
   return component != 0 && tangent_weighting ? 0.5 : 1.0;
 }
 
+// The weight of component c of an edge-level-j detail: q = round(d · w / step)
+// in the encoder, d = ±e · step / w in the decoder (one definition, so the
+// closed loop reproduces the decoder bit for bit).
+inline double detail_weight(int level, int component, bool weighting, bool tangent_weighting) {
+  return level_weight(level, weighting) * component_weight(component, tangent_weighting);
+}
+
 }  // namespace nmc::detail
