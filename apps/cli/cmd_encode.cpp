@@ -179,7 +179,7 @@ int run_encode(const EncodeArgs& args, bool target_given) {
     const RemeshStats& s = remeshed->stats;
     remesh_report = remesh_stats_json(s, remesh_options.base_choice);
     remesh_report["mode"] = args.remesh;
-    remesh_report["seconds"] = {{"simplify", s.seconds_simplify}, {"refine", s.seconds_refine}, {"fit", s.seconds_fit}};
+    remesh_report["seconds"] = {{"simplify", s.seconds_simplify}, {"refine", s.seconds_refine}, {"fit", s.seconds_fit}, {"untangle", s.seconds_untangle}};
     surface = remeshed->surface;
     input_mesh = std::move(mesh).value();
   }

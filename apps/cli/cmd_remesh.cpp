@@ -72,6 +72,7 @@ int run_remesh(RemeshArgs args) {
     report["seconds"] = {{"simplify", s.seconds_simplify},
                          {"refine", s.seconds_refine},
                          {"fit", s.seconds_fit},
+                         {"untangle", s.seconds_untangle},
                          {"total", total},
                          {"metric", metric_seconds}};
     print_json(report);

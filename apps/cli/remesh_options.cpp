@@ -27,6 +27,9 @@ void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string
   app.add_flag_function(
       "--no-unfold", [&options](std::int64_t) { options.unfold = false; },
       prefix + "no fold repair: leave a new vertex where piercing or its fallback put it even if it turns faces over");
+  app.add_flag_function(
+      "--no-untangle", [&options](std::int64_t) { options.untangle = false; },
+      prefix + "no untangling: leave the vertices of faces still turned over at the end where they are");
   // The default is the caller's: remesh for nmc remesh, coding elsewhere.
   // `options` outlives the parse (it lives in the command's argument struct).
   app.add_option_function<std::string>(
@@ -56,7 +59,8 @@ nlohmann::json remesh_stats_json(const RemeshStats& s, BaseChoice choice) {
           {"folded_faces", s.folded_faces},
           {"flipped_faces", s.flipped_faces},
           {"fit_vertices", s.fit_vertices},
-          {"unfolded_vertices", s.unfolded_vertices}};
+          {"unfolded_vertices", s.unfolded_vertices},
+          {"untangled_vertices", s.untangled_vertices}};
 }
 
 }  // namespace nmc::cli

@@ -25,6 +25,11 @@
 // input, re-synthesizing the hierarchy so that every detail keeps its
 // tangential parts: the remesh stays a normal mesh, off the input by about
 // half the faces' sagitta. The fit is kept only if it measures closer.
+// Then the untangling (src/remesh/untangle.h, RemeshOptions::untangle): the
+// vertices of faces still turned over move along the input to their ring's
+// centroid where that turns fewer over (they become non-normal, within a
+// budget of 10 % of the odd vertices); their normal descendants follow onto
+// their new lines and stay normal.
 #pragma once
 
 #include <cstddef>
@@ -57,6 +62,7 @@ struct RemeshOptions {
   bool pierce = true;             // false: every new vertex at its parametric midpoint (MAPS-style remesh)
   bool fit = true;                // least-squares normal offsets (see above; with pierce only); false: vertices on the input
   bool unfold = true;             // fold repair: a new vertex that turns its faces over moves (see above; with pierce only)
+  bool untangle = true;           // last: vertices of faces still turned over move along the input (see above)
   bool quiet = true;              // progress on stderr
   Status validate() const;
 };
@@ -76,13 +82,16 @@ struct RemeshStats {
   // Vertices the fold repair moved (to another hit of their line, or off it,
   // then non-normal), counted over the candidate remesh that was kept.
   std::size_t unfolded_vertices = 0;
+  // Vertices the untangling moved (then non-normal; their normal descendants
+  // follow onto their new lines and stay normal).
+  std::size_t untangled_vertices = 0;
   // The fit: vertices it moved (0: no fit, or not kept because it did not
   // measure closer), and how far (absolute, from the pierced positions).
   std::size_t fit_vertices = 0;
   double fit_rms_offset = 0, fit_max_offset = 0;
   // Wall seconds: the chosen base's simplification, and the rest of the stage
   // (refinement, and every other candidate remesh and its measurement).
-  double seconds_simplify = 0, seconds_refine = 0, seconds_fit = 0;
+  double seconds_simplify = 0, seconds_refine = 0, seconds_fit = 0, seconds_untangle = 0;
 };
 
 struct SemiRegularSurface;  // src/mesh/nrm_format.h

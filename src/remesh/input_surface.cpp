@@ -42,4 +42,23 @@ Vec3d InputSurface::smoothed_normal(Vec3d p, std::uint32_t& hint) const {
   return w0 * vertex_normal_[u[0]] + w1 * vertex_normal_[u[1]] + w2 * vertex_normal_[u[2]];
 }
 
+std::optional<Vec3d> InputSurface::line_hit_near(Vec3d origin, Vec3d direction, Vec3d start, double tolerance) const {
+  Vec3d x = start;
+  std::uint32_t hint = 0xffffffffu;  // no hint
+  for (int step = 0; step <= kLineHitSteps; ++step) {
+    const Vec3d q = closest_point(x, hint);
+    if (norm(q - x) <= tolerance) return x;
+    if (step == kLineHitSteps) break;
+    const std::uint32_t tri = query_->mesh_triangle(hint);
+    if (tri == detail::NearestTriangleQuery::kNoTriangle) break;
+    const Triangle& u = mesh_->triangles[tri];
+    const Vec3d p0 = mesh_->positions[u[0]];
+    const Vec3d m = cross(mesh_->positions[u[1]] - p0, mesh_->positions[u[2]] - p0);
+    const double along = dot(m, direction);
+    if (!(std::abs(along) > 1e-12 * norm(m) * norm(direction))) break;
+    x = origin + (dot(m, p0 - origin) / along) * direction;
+  }
+  return std::nullopt;
+}
+
 }  // namespace nmc

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "metric/distance.h"
@@ -35,6 +36,14 @@ class InputSurface {
   bool turned_over(Vec3d a, Vec3d b, Vec3d c, std::uint32_t& hint) const {
     return dot(cross(b - a, c - a), smoothed_normal((a + b + c) / 3.0, hint)) < 0;
   }
+  // A point where the line origin + t·direction meets the input, found from
+  // `start` (a point of the line): each step goes to the line's crossing
+  // with the plane of the input triangle nearest the current point, until
+  // the point is within `tolerance` of the input; nullopt if that takes more
+  // than kLineHitSteps steps or the line runs parallel to a plane. Which of
+  // several crossings it finds depends on `start` (the nearest, usually).
+  static constexpr int kLineHitSteps = 8;
+  std::optional<Vec3d> line_hit_near(Vec3d origin, Vec3d direction, Vec3d start, double tolerance) const;
   // The input triangle a hint names (after a query), or kNoTriangle.
   static constexpr std::uint32_t kNoTriangle = detail::NearestTriangleQuery::kNoTriangle;
   std::uint32_t triangle(std::uint32_t hint) const { return query_->mesh_triangle(hint); }

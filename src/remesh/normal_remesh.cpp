@@ -35,6 +35,7 @@
 #include "remesh/input_surface.h"
 #include "remesh/normal_fit.h"
 #include "remesh/simplify.h"
+#include "remesh/untangle.h"
 #include "wavelet/stencil.h"
 
 namespace nmc {
@@ -1295,6 +1296,19 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
         }
       }
       best->stats.seconds_fit = elapsed(fit_start);
+    }
+    if (options.untangle) {
+      const auto untangle_start = std::chrono::steady_clock::now();
+      if (!options.quiet) std::fprintf(stderr, "nmc: remesh: untangle\n");
+      UntangleOptions untangle;
+      untangle.on_surface = best->stats.fit_vertices == 0;  // not fitted: every vertex on the input
+      const UntangleStats untangled =
+          untangle_flipped_faces(surface, best->surface->mesh, best->surface->positions, best->non_normal, untangle);
+      best->stats.untangled_vertices = untangled.moved_vertices;
+      best->stats.non_normal = 0;
+      for (std::size_t v = best->surface->mesh.num_base_vertices(); v < best->non_normal.size(); ++v)
+        best->stats.non_normal += best->non_normal[v] != 0;
+      best->stats.seconds_untangle = elapsed(untangle_start);
     }
     best->stats.flipped_faces =
         count_flipped_faces(surface, best->surface->mesh.extract(std::span<const Vec3d>(best->surface->positions)));

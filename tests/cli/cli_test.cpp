@@ -203,9 +203,11 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   EXPECT_EQ(j["base_choice"], "remesh");  // nmc remesh's default
   for (const char* key : {"base_vertices", "base_relaxed", "levels", "vertices", "faces", "non_normal",
                           "non_normal_fraction", "rms_rel", "max_rel", "psnr_db", "seconds", "fit_vertices",
-                          "fit_rms_offset_rel", "fit_max_offset_rel", "flipped_faces", "unfolded_vertices"})
+                          "fit_rms_offset_rel", "fit_max_offset_rel", "flipped_faces", "unfolded_vertices",
+                          "untangled_vertices"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_TRUE(j["seconds"].contains("fit"));
+  EXPECT_TRUE(j["seconds"].contains("untangle"));
   const int input_vertices = j["input_vertices"].get<int>();
   EXPECT_GE(j["vertices"].get<int>(), input_vertices * 7 / 10);  // about as many as the input
   EXPECT_LE(j["vertices"].get<int>(), input_vertices * 3 / 2);
@@ -214,28 +216,40 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   // before the sliver fix and the base relaxation 63.3 dB and 32 %.
   EXPECT_GT(j["psnr_db"].get<double>(), 67.0);
   EXPECT_LT(j["non_normal_fraction"].get<double>(), 0.07);
-  // The normal fit against the pierced remesh (--no-fit): measured (Release,
-  // 2026-12-17) 71.38 against 69.17 dB, 7,444 vertices moved, 82 and 81
-  // flipped faces of ~15K (folds of the parameterization, RESULTS §3; 91 and
-  // 93 since the fold repair and the fallbacks' nearest point, 2026-12-20).
-  nlohmann::json pierced =
-      run_json("remesh -q --json --no-fit --metric-samples 20000 --base-vertices 92 " + in + " -o " + dir + "/p.ply");
+  // The untangling against none (--no-untangle): measured (Release,
+  // 2026-12-21) 2 against 91 flipped faces of ~15K, 206 vertices moved,
+  // non-normal 4.6 -> 5.6 %, 71.38 -> 71.33 dB.
+  nlohmann::json tangled =
+      run_json("remesh -q --json --no-untangle --metric-samples 20000 --base-vertices 92 " + in + " -o " + dir + "/t.ply");
+  ASSERT_FALSE(tangled.is_discarded());
+  EXPECT_EQ(tangled["untangled_vertices"].get<int>(), 0);
+  EXPECT_GT(j["untangled_vertices"].get<int>(), 0);
+  EXPECT_LE(j["flipped_faces"].get<int>(), tangled["flipped_faces"].get<int>() / 10);
+  EXPECT_GE(j["psnr_db"].get<double>(), tangled["psnr_db"].get<double>() - 0.2);
+  EXPECT_LE(j["non_normal_fraction"].get<double>(), tangled["non_normal_fraction"].get<double>() + 0.02);
+  // The normal fit against the pierced remesh (--no-fit), both without the
+  // untangling: measured (Release, 2026-12-17) 71.38 against 69.17 dB, 7,444
+  // vertices moved, 82 and 81 flipped faces of ~15K (folds of the
+  // parameterization, RESULTS §3; 91 and 93 since the fold repair and the
+  // fallbacks' nearest point, 2026-12-20).
+  nlohmann::json pierced = run_json("remesh -q --json --no-fit --no-untangle --metric-samples 20000 --base-vertices 92 " +
+                                    in + " -o " + dir + "/p.ply");
   ASSERT_FALSE(pierced.is_discarded());
   EXPECT_EQ(pierced["fit_vertices"].get<int>(), 0);
-  EXPECT_GT(j["fit_vertices"].get<int>(), j["vertices"].get<int>() / 2);
-  EXPECT_GE(j["psnr_db"].get<double>(), pierced["psnr_db"].get<double>() + 1.0);
-  EXPECT_LE(j["flipped_faces"].get<double>(), 0.01 * j["faces"].get<double>());
-  EXPECT_LE(j["flipped_faces"].get<int>(), pierced["flipped_faces"].get<int>() + 2);
-  // The fold repair against none (--no-unfold): measured (Release,
-  // 2026-12-20) 91 against 97 flipped faces, 11 vertices moved, 71.38 dB
-  // both.
-  nlohmann::json folded =
-      run_json("remesh -q --json --no-unfold --metric-samples 20000 --base-vertices 92 " + in + " -o " + dir + "/u.ply");
+  EXPECT_GT(tangled["fit_vertices"].get<int>(), tangled["vertices"].get<int>() / 2);
+  EXPECT_GE(tangled["psnr_db"].get<double>(), pierced["psnr_db"].get<double>() + 1.0);
+  EXPECT_LE(tangled["flipped_faces"].get<double>(), 0.01 * tangled["faces"].get<double>());
+  EXPECT_LE(tangled["flipped_faces"].get<int>(), pierced["flipped_faces"].get<int>() + 2);
+  // The fold repair against none (--no-unfold), both without the
+  // untangling: measured (Release, 2026-12-20) 91 against 97 flipped faces,
+  // 11 vertices moved, 71.38 dB both.
+  nlohmann::json folded = run_json("remesh -q --json --no-unfold --no-untangle --metric-samples 20000 --base-vertices 92 " +
+                                   in + " -o " + dir + "/u.ply");
   ASSERT_FALSE(folded.is_discarded());
   EXPECT_EQ(folded["unfolded_vertices"].get<int>(), 0);
-  EXPECT_GT(j["unfolded_vertices"].get<int>(), 0);
-  EXPECT_LT(j["flipped_faces"].get<int>(), folded["flipped_faces"].get<int>());
-  EXPECT_GE(j["psnr_db"].get<double>(), folded["psnr_db"].get<double>() - 0.1);
+  EXPECT_GT(tangled["unfolded_vertices"].get<int>(), 0);
+  EXPECT_LT(tangled["flipped_faces"].get<int>(), folded["flipped_faces"].get<int>());
+  EXPECT_GE(tangled["psnr_db"].get<double>(), folded["psnr_db"].get<double>() - 0.1);
   nlohmann::json info = run_json("info --json " + dir + "/m.nrm");
   EXPECT_EQ(info["genus"].get<int>(), 1);
   EXPECT_EQ(info["vertices"].get<int>(), j["vertices"].get<int>());

@@ -15,31 +15,8 @@
 namespace nmc {
 namespace {
 
-// A normal mesh of the unit sphere: the icosahedron refined `levels` levels
-// (every face with probability `fraction`), each odd vertex the hit of the
-// line through its Butterfly prediction along its frame normal with the
-// sphere (solved exactly: |s + t n| = 1, the root nearest 0).
-struct SphereHierarchy {
-  SemiRegularMesh mesh;
-  std::vector<Vec3d> positions;
-};
-SphereHierarchy pierced_sphere(int levels, double fraction) {
-  const TriangleMesh base = make_icosahedron();
-  SphereHierarchy h{test::refine(base, levels, fraction, 7), {}};
-  h.positions.assign(base.positions.begin(), base.positions.end());
-  h.positions.resize(h.mesh.num_vertices());
-  Stencil scratch;
-  for (std::uint32_t v = static_cast<std::uint32_t>(h.mesh.num_base_vertices()); v < h.mesh.num_vertices(); ++v) {
-    const int level = h.mesh.birth_level(v) - 1;
-    const EdgeRef e = h.mesh.parent_edge(v);
-    const Vec3d s = butterfly_predict(h.mesh, level, e, h.positions, scratch);
-    const Vec3d n = local_frame(h.mesh, level, e, h.positions).n;
-    const double b = dot(s, n), root = std::sqrt(b * b - squared_norm(s) + 1.0);
-    const double t = std::abs(-b + root) < std::abs(-b - root) ? -b + root : -b - root;
-    h.positions[v] = s + t * n;
-  }
-  return h;
-}
+using test::pierced_sphere;
+using test::SphereHierarchy;
 
 double psnr(const TriangleMesh& input, const SemiRegularMesh& mesh, const std::vector<Vec3d>& positions) {
   MetricOptions metric;

@@ -3,6 +3,7 @@
 // with odd vertices displaced from their parent edge's midpoint.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -12,6 +13,7 @@
 
 #include "mesh/semi_regular_mesh.h"
 #include "nmc/generate.h"
+#include "wavelet/stencil.h"
 
 namespace nmc::test {
 
@@ -124,6 +126,38 @@ inline std::vector<Vec3d> displaced_positions(const SemiRegularMesh& mesh, const
     p[v] = 0.5 * (a + b) + amplitude * len * Vec3d{rng.symmetric(), rng.symmetric(), rng.symmetric()};
   }
   return p;
+}
+
+// A normal mesh of the unit sphere: the icosahedron refined `levels` levels
+// (every face with probability `fraction`), each odd vertex the hit of the
+// line through its Butterfly prediction along its frame normal with the
+// sphere (solved exactly: |s + t n| = 1, the root nearest 0).
+struct SphereHierarchy {
+  SemiRegularMesh mesh;
+  std::vector<Vec3d> positions;
+};
+// Pierces the odd vertices of ids >= first_vertex again, in id order (coarse
+// to fine), from the positions of the others.
+inline void pierce_sphere_from(const SemiRegularMesh& mesh, std::vector<Vec3d>& positions, std::uint32_t first_vertex) {
+  Stencil scratch;
+  for (std::uint32_t v = std::max(first_vertex, static_cast<std::uint32_t>(mesh.num_base_vertices()));
+       v < mesh.num_vertices(); ++v) {
+    const int level = mesh.birth_level(v) - 1;
+    const EdgeRef e = mesh.parent_edge(v);
+    const Vec3d s = butterfly_predict(mesh, level, e, positions, scratch);
+    const Vec3d n = local_frame(mesh, level, e, positions).n;
+    const double b = dot(s, n), root = std::sqrt(b * b - squared_norm(s) + 1.0);
+    const double t = std::abs(-b + root) < std::abs(-b - root) ? -b + root : -b - root;
+    positions[v] = s + t * n;
+  }
+}
+inline SphereHierarchy pierced_sphere(int levels, double fraction) {
+  const TriangleMesh base = make_icosahedron();
+  SphereHierarchy h{refine(base, levels, fraction, 7), {}};
+  h.positions.assign(base.positions.begin(), base.positions.end());
+  h.positions.resize(h.mesh.num_vertices());
+  pierce_sphere_from(h.mesh, h.positions, 0);
+  return h;
 }
 
 }  // namespace nmc::test

@@ -1,0 +1,418 @@
+// Untangling of a finished remesh's flipped faces (see untangle.h).
+//
+// This work is based on: Guskov, Vidimče, Sweldens, Schröder, "Normal
+// Meshes" (2000) — normal vertices on the line through their Butterfly
+// prediction along the frame normal, which the descendants of a moved vertex
+// keep here.
+#include "remesh/untangle.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <queue>
+#include <span>
+
+#include "wavelet/stencil.h"
+
+namespace nmc {
+namespace {
+
+// Blends towards the ring centroid tried by a single move (untangle.h, 1).
+constexpr double kSingleMoveBlends[] = {0.25, 0.5, 0.75, 1.0};
+// Steps along a normal vertex's own line, times its mean ring edge, tried
+// both ways before any move off the line.
+// Skull: 92 -> 95 flipped faces but 1,292 -> 648 vertices moved off their
+// lines; fandisk 77 flipped, 89 moved instead of 312.
+constexpr double kLineSteps[] = {0.05, 0.1, 0.2, 0.35};
+// On the surface (UntangleOptions::on_surface), a follower's new line must
+// meet the input within this times its old detail's length of the point
+// nearest its old position; farther, the hit may be another sheet.
+constexpr double kMaxFollowRatio = 1.0;
+// Cluster smoothing (untangle.h, 2): passes over the faces still flipped,
+// rings the clusters grow by, and steps per cluster. Measured (2026-12-21,
+// flipped faces after the whole step; no untangling: bunny 101, skull 305,
+// fandisk 215): 3 passes, 1 ring, 10 steps: 32 / - / 76; 2 rings: 19 / 101 /
+// 77; 2 rings and 20 steps: 19 / 100 / 77 (skull -0.1 dB); 6 passes: no
+// change; 3 or 4 rings: skull 90 / 81 at 914 / 2,495 vertices moved (against
+// 769) and -0.7 dB. With base vertices movable too (and the line moves
+// first, below): bunny 12, skull 95, fandisk 77.
+constexpr int kSmoothPasses = 3;
+constexpr int kGrowRings = 2;
+constexpr int kSmoothIterations = 10;
+
+// Compressed adjacency: the items of key k are items[offsets[k] .. offsets[k+1]).
+struct Adjacency {
+  std::vector<std::uint32_t> offsets, items;
+  std::span<const std::uint32_t> of(std::uint32_t k) const {
+    return {items.data() + offsets[k], items.data() + offsets[k + 1]};
+  }
+};
+
+Adjacency build_adjacency(std::size_t keys, const std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) {
+  Adjacency a;
+  a.offsets.assign(keys + 1, 0);
+  for (const auto& [k, item] : pairs) ++a.offsets[k + 1];
+  for (std::size_t k = 0; k < keys; ++k) a.offsets[k + 1] += a.offsets[k];
+  a.items.resize(pairs.size());
+  std::vector<std::uint32_t> fill(a.offsets.begin(), a.offsets.end() - 1);
+  for (const auto& [k, item] : pairs) a.items[fill[k]++] = item;
+  return a;
+}
+
+class Untangler {
+ public:
+  Untangler(const InputSurface& input, const SemiRegularMesh& mesh, std::vector<Vec3d>& positions,
+            std::vector<char>& non_normal, const UntangleOptions& options)
+      : input_(input), mesh_(mesh), pos_(positions), non_normal_(non_normal), on_surface_(options.on_surface) {
+    const std::size_t n = mesh.num_vertices();
+    triangles_ = mesh.extract(std::span<const Vec3d>(positions)).triangles;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    for (std::uint32_t f = 0; f < triangles_.size(); ++f)
+      for (std::uint32_t v : triangles_[f]) pairs.emplace_back(v, f);
+    faces_of_ = build_adjacency(n, pairs);
+    // Readers: the odd vertices whose prediction or frame reads a vertex.
+    pairs.clear();
+    Stencil stencil;
+    std::vector<std::uint32_t> read;
+    for (std::uint32_t w = static_cast<std::uint32_t>(mesh.num_base_vertices()); w < n; ++w) {
+      const int level = mesh.birth_level(w) - 1;
+      const EdgeRef e = mesh.parent_edge(w);
+      butterfly_stencil(mesh, level, e, stencil);
+      read.clear();
+      for (const auto& [u, weight] : stencil) read.push_back(u);
+      for (std::uint32_t u : mesh.corners(level, e.face)) read.push_back(u);
+      if (const EdgeRef o = mesh.opposite(level, e); o.valid())
+        for (std::uint32_t u : mesh.corners(level, o.face)) read.push_back(u);
+      std::sort(read.begin(), read.end());
+      read.erase(std::unique(read.begin(), read.end()), read.end());
+      for (std::uint32_t u : read) pairs.emplace_back(u, w);
+    }
+    readers_ = build_adjacency(n, pairs);
+    in_journal_.assign(n, 0);
+    queued_.assign(n, 0);
+    face_mark_.assign(triangles_.size(), 0);
+    const std::size_t odd = n - mesh.num_base_vertices();
+    for (std::size_t v = mesh.num_base_vertices(); v < n; ++v) non_normal_count_ += non_normal_[v] != 0;
+    budget_ = static_cast<std::size_t>(options.max_non_normal_fraction * static_cast<double>(odd));
+    Vec3d lo = positions.empty() ? Vec3d{} : positions[0], hi = lo;
+    for (const Vec3d& p : positions)
+      for (int c = 0; c < 3; ++c) {
+        lo[c] = std::min(lo[c], p[c]);
+        hi[c] = std::max(hi[c], p[c]);
+      }
+    // On the input to rounding: the remesher's pierced vertices are within
+    // 1e-9 of the diagonal (remesh_test.cpp).
+    tolerance_ = 1e-11 * norm(hi - lo);
+  }
+
+  UntangleStats run() {
+    UntangleStats stats;
+    stats.flipped_before = count_all();
+    if (stats.flipped_before == 0) return stats;
+    single_moves();
+    for (int pass = 0; pass < kSmoothPasses; ++pass)
+      if (!smooth_clusters()) break;
+    stats.flipped_after = count_all();
+    stats.moved_vertices = moved_;
+    stats.followed_vertices = followed_;
+    return stats;
+  }
+
+ private:
+  // Base vertices move too (bunny 19 -> 12 flipped faces, skull 101 -> 95);
+  // boundary vertices stay on the input's boundary curve.
+  bool movable(std::uint32_t v) const { return !mesh_.is_boundary_vertex(v); }
+  bool flipped(std::uint32_t f) const {
+    const Triangle& t = triangles_[f];
+    std::uint32_t hint = kNoIndex;
+    return input_.turned_over(pos_[t[0]], pos_[t[1]], pos_[t[2]], hint);
+  }
+  std::size_t count_all() const {
+    std::size_t n = 0;
+    for (std::uint32_t f = 0; f < triangles_.size(); ++f) n += flipped(f);
+    return n;
+  }
+  double ring_length(std::uint32_t v) const {
+    double sum = 0;
+    int count = 0;
+    for (std::uint32_t f : faces_of_.of(v))
+      for (std::uint32_t u : triangles_[f])
+        if (u != v) {
+          sum += norm(pos_[u] - pos_[v]);
+          ++count;
+        }
+    return count > 0 ? sum / static_cast<double>(count) : 0.0;
+  }
+  Vec3d ring_centroid(std::uint32_t v) const {
+    Vec3d sum{};
+    int count = 0;
+    for (std::uint32_t f : faces_of_.of(v))
+      for (std::uint32_t u : triangles_[f])
+        if (u != v) {
+          sum = sum + pos_[u];
+          ++count;
+        }
+    return count > 0 ? sum / static_cast<double>(count) : pos_[v];
+  }
+
+  // ---- tentative changes: every position written goes through set(), so
+  // revert() restores them and changed_faces() knows where to count.
+  void set(std::uint32_t v, Vec3d p) {
+    if (!in_journal_[v]) {
+      journal_.push_back({v, pos_[v]});
+      in_journal_[v] = 1;
+    }
+    pos_[v] = p;
+  }
+  // The descendants of v that read it, in id order (canonical: a reader is
+  // born after what it reads, so it has a larger id): each normal one to the
+  // point of its new line nearest where it is, and so on down.
+  void follow(std::uint32_t v) {
+    std::priority_queue<std::uint32_t, std::vector<std::uint32_t>, std::greater<>> queue;
+    auto push_readers = [&](std::uint32_t u) {
+      for (std::uint32_t w : readers_.of(u))
+        if (!queued_[w]) {
+          queued_[w] = 1;
+          queue.push(w);
+        }
+    };
+    push_readers(v);
+    std::vector<std::uint32_t> seen;
+    while (!queue.empty()) {
+      const std::uint32_t w = queue.top();
+      queue.pop();
+      seen.push_back(w);
+      if (non_normal_[w]) continue;  // not on a line: it keeps its position
+      const int level = mesh_.birth_level(w) - 1;
+      const EdgeRef e = mesh_.parent_edge(w);
+      const Vec3d s = butterfly_predict(mesh_, level, e, pos_, stencil_);
+      const Frame frame = local_frame(mesh_, level, e, pos_);
+      Vec3d p = s + dot(pos_[w] - s, frame.n) * frame.n;
+      if (on_surface_) {
+        const std::optional<Vec3d> hit = input_.line_hit_near(s, frame.n, p, tolerance_);
+        if (!hit || norm(*hit - p) > kMaxFollowRatio * norm(pos_[w] - s)) {
+          follow_failed_ = true;  // the move is refused (see attempt())
+          continue;
+        }
+        p = *hit;
+      }
+      if (p == pos_[w]) continue;
+      set(w, p);
+      push_readers(w);
+    }
+    for (std::uint32_t w : seen) queued_[w] = 0;
+  }
+  void revert() {
+    follow_failed_ = false;
+    for (auto it = journal_.rbegin(); it != journal_.rend(); ++it) pos_[it->v] = it->old;
+    clear_journal();
+  }
+  void clear_journal() {
+    follow_failed_ = false;
+    for (const Change& c : journal_) in_journal_[c.v] = 0;
+    journal_.clear();
+  }
+  std::vector<std::uint32_t> changed_faces() {
+    std::vector<std::uint32_t> faces;
+    for (const Change& c : journal_)
+      for (std::uint32_t f : faces_of_.of(c.v))
+        if (!face_mark_[f]) {
+          face_mark_[f] = 1;
+          faces.push_back(f);
+        }
+    for (std::uint32_t f : faces) face_mark_[f] = 0;
+    return faces;
+  }
+  // Flipped faces after the journal's changes minus before them, over the
+  // faces they touch (the others are unchanged).
+  int delta() {
+    const std::vector<std::uint32_t> faces = changed_faces();
+    int after = 0, before = 0;
+    for (std::uint32_t f : faces) after += flipped(f);
+    for (Change& c : journal_) std::swap(pos_[c.v], c.old);
+    for (std::uint32_t f : faces) before += flipped(f);
+    for (Change& c : journal_) std::swap(pos_[c.v], c.old);
+    return after - before;
+  }
+  // Commits the journal: moved vertices (the `moves`) become non-normal.
+  void commit(std::span<const std::uint32_t> moves) {
+    for (std::uint32_t v : moves) {
+      if (v >= mesh_.num_base_vertices() && !non_normal_[v]) {
+        non_normal_[v] = 1;
+        ++non_normal_count_;
+      }
+      ++moved_;
+    }
+    followed_ += journal_.size() - moves.size();
+    clear_journal();
+  }
+
+  void single_moves() {
+    for (std::uint32_t f = 0; f < triangles_.size(); ++f) {
+      if (!flipped(f)) continue;
+      for (std::uint32_t v : triangles_[f]) {
+        if (!movable(v) || !flipped(f)) continue;
+        const Vec3d from = pos_[v], centroid = ring_centroid(v);
+        int best = 0;
+        Vec3d best_point = from;
+        auto attempt = [&](Vec3d p) {
+          set(v, p);
+          follow(v);
+          const int d = follow_failed_ ? 0 : delta();
+          revert();
+          if (d < best) {
+            best = d;
+            best_point = p;
+          }
+        };
+        // First along the vertex's own line (a normal vertex stays normal).
+        if (!on_surface_ && v >= mesh_.num_base_vertices() && !non_normal_[v]) {
+          const int level = mesh_.birth_level(v) - 1;
+          const EdgeRef e = mesh_.parent_edge(v);
+          const Frame frame = local_frame(mesh_, level, e, pos_);
+          const double length = ring_length(v);
+          for (double t : kLineSteps) {
+            attempt(from + t * length * frame.n);
+            attempt(from - t * length * frame.n);
+          }
+          if (best < 0) {
+            set(v, best_point);
+            follow(v);
+            commit({});
+            continue;
+          }
+        }
+        if (!non_normal_[v] && non_normal_count_ >= budget_) continue;
+        for (double a : kSingleMoveBlends) {
+          const Vec3d target = from + a * (centroid - from);
+          std::uint32_t hint = kNoIndex;
+          attempt(input_.closest_point(target, hint));
+          if (!on_surface_) attempt(target);
+        }
+        if (best < 0) {
+          set(v, best_point);
+          follow(v);
+          const std::uint32_t moved[] = {v};
+          commit(moved);
+        }
+      }
+    }
+  }
+
+  // One pass of cluster smoothing; false when no face is flipped.
+  bool smooth_clusters() {
+    const std::size_t n = mesh_.num_vertices();
+    std::vector<char> in_region(n, 0);
+    bool any = false;
+    for (std::uint32_t f = 0; f < triangles_.size(); ++f)
+      if (flipped(f)) {
+        any = true;
+        for (std::uint32_t v : triangles_[f]) in_region[v] = 1;
+      }
+    if (!any) return false;
+    std::vector<char> grown = in_region;
+    for (int ring = 0; ring < kGrowRings; ++ring) {
+      in_region = grown;
+      for (std::uint32_t v = 0; v < n; ++v)
+        if (in_region[v])
+          for (std::uint32_t f : faces_of_.of(v))
+            for (std::uint32_t u : triangles_[f]) grown[u] = 1;
+    }
+    // Connected clusters of the grown region, each in id order.
+    std::vector<std::uint32_t> cluster_of(n, kNoIndex);
+    std::vector<std::vector<std::uint32_t>> clusters;
+    for (std::uint32_t v = 0; v < n; ++v) {
+      if (!grown[v] || cluster_of[v] != kNoIndex) continue;
+      const auto id = static_cast<std::uint32_t>(clusters.size());
+      clusters.emplace_back();
+      std::vector<std::uint32_t> stack{v};
+      cluster_of[v] = id;
+      while (!stack.empty()) {
+        const std::uint32_t u = stack.back();
+        stack.pop_back();
+        clusters.back().push_back(u);
+        for (std::uint32_t f : faces_of_.of(u))
+          for (std::uint32_t w : triangles_[f])
+            if (grown[w] && cluster_of[w] == kNoIndex) {
+              cluster_of[w] = id;
+              stack.push_back(w);
+            }
+      }
+      std::sort(clusters.back().begin(), clusters.back().end());
+    }
+    for (const std::vector<std::uint32_t>& cluster : clusters) smooth_cluster(cluster);
+    return true;
+  }
+
+  // Up to kSmoothIterations Jacobi steps of the cluster's movable vertices;
+  // the step count with the fewest flipped faces is kept if it has fewer
+  // than before.
+  void smooth_cluster(const std::vector<std::uint32_t>& cluster) {
+    std::vector<std::uint32_t> members;
+    std::size_t extra = 0;  // normal members that would become non-normal
+    for (std::uint32_t v : cluster) {
+      if (!movable(v)) continue;
+      if (!non_normal_[v]) {
+        if (non_normal_count_ + extra >= budget_) continue;
+        ++extra;
+      }
+      members.push_back(v);
+    }
+    if (members.empty()) return;
+    std::vector<Vec3d> targets(members.size());
+    auto step = [&] {
+      for (std::size_t i = 0; i < members.size(); ++i) {
+        std::uint32_t hint = kNoIndex;
+        targets[i] = input_.closest_point(0.5 * (pos_[members[i]] + ring_centroid(members[i])), hint);
+      }
+      for (std::size_t i = 0; i < members.size(); ++i) {
+        set(members[i], targets[i]);
+        follow(members[i]);
+      }
+    };
+    int best = 0, best_steps = 0;
+    for (int k = 1; k <= kSmoothIterations; ++k) {
+      step();
+      if (follow_failed_) break;  // this step and any later one are refused
+      const int d = delta();
+      if (d < best) {
+        best = d;
+        best_steps = k;
+      }
+    }
+    revert();
+    if (best_steps == 0) return;
+    for (int k = 0; k < best_steps; ++k) step();
+    commit(members);
+  }
+
+  struct Change {
+    std::uint32_t v;
+    Vec3d old;
+  };
+  const InputSurface& input_;
+  const SemiRegularMesh& mesh_;
+  std::vector<Vec3d>& pos_;
+  std::vector<char>& non_normal_;
+  std::vector<Triangle> triangles_;
+  Adjacency faces_of_, readers_;
+  std::vector<Change> journal_;
+  std::vector<char> in_journal_, queued_, face_mark_;
+  Stencil stencil_;
+  std::size_t non_normal_count_ = 0, budget_ = 0, moved_ = 0, followed_ = 0;
+  const bool on_surface_;
+  double tolerance_ = 0;
+  bool follow_failed_ = false;  // a descendant could not follow (on_surface_) since the last revert or commit
+
+};
+
+}  // namespace
+
+UntangleStats untangle_flipped_faces(const InputSurface& input, const SemiRegularMesh& mesh, std::vector<Vec3d>& positions,
+                                     std::vector<char>& non_normal, const UntangleOptions& options) {
+  Untangler untangler(input, mesh, positions, non_normal, options);
+  return untangler.run();
+}
+
+}  // namespace nmc

@@ -1,0 +1,63 @@
+// Untangling: the remesher's last step against faces turned over.
+//
+// Piercing keeps every vertex's parameter inside its split diamond, and the
+// fold repair (Remesher::unfold) moves new vertices whose faces turn over,
+// but some output faces still turn over against the input: where the
+// parameterization is compressed, the fold is already in the coarse levels
+// and every descendant inherits it (bunny, 2026-12-21: 101 flipped faces,
+// corners born at levels 2 to 6). This step works on the finished remesh:
+// 1. Single moves. For each flipped face, each movable corner (any vertex
+//    not on the boundary) tries, if it is a normal vertex, steps along its
+//    own line of kLineSteps times its mean ring edge both ways (it stays
+//    normal); if none turns fewer faces over, the input points nearest to
+//    x + a (c − x), a = 1/4, 1/2, 3/4, 1, and those points themselves
+//    unprojected, with x the vertex and c the centroid of its ring. The best
+//    move is kept if it turns fewer faces over.
+// 2. Cluster smoothing. The corners of the faces still flipped, grown by two
+//    rings, form clusters; each cluster's movable vertices take up to
+//    kSmoothIterations steps towards the input point nearest the midpoint of
+//    themselves and their ring's centroid, and the step count that turns the
+//    fewest faces over is kept if it turns fewer than before.
+// A moved vertex leaves its line: it becomes non-normal. Its descendants do
+// not: every normal vertex whose Butterfly stencil or frame reads a moved
+// vertex (and so on down the hierarchy) goes to the point of its new line
+// nearest its old position, so its detail stays one normal scalar, and the
+// test of a move counts the faces around every vertex it changed. A move is
+// not made if it would raise the non-normal vertices above
+// `max_non_normal_fraction` of the odd vertices (the remesher's normality
+// budget; the bound is 10 %).
+//
+// Deterministic: faces and clusters are visited in index order, one thread.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "mesh/semi_regular_mesh.h"
+#include "nmc/mesh.h"
+#include "remesh/input_surface.h"
+
+namespace nmc {
+
+struct UntangleOptions {
+  double max_non_normal_fraction = 0.10;
+  // Keep every vertex on the input (a remesh without the fit): no steps
+  // along a vertex's line, moved vertices only to input points, and a
+  // descendant that follows goes to where its new line meets the input near
+  // its old position (a move whose descendants cannot is not made).
+  bool on_surface = false;
+};
+
+struct UntangleStats {
+  std::size_t flipped_before = 0, flipped_after = 0;  // output faces turned over (InputSurface::turned_over)
+  std::size_t moved_vertices = 0;     // vertices moved off their lines (odd ones now non-normal), base vertices moved
+  std::size_t followed_vertices = 0;  // normal vertices moved along their lines (line moves, descendants following)
+};
+
+// Untangles (mesh, positions) against `input` as above; `non_normal` (one
+// flag per vertex, 1 = not on its line) gains the moved vertices.
+// \pre positions.size() == non_normal.size() == mesh.num_vertices(), mesh canonical.
+UntangleStats untangle_flipped_faces(const InputSurface& input, const SemiRegularMesh& mesh, std::vector<Vec3d>& positions,
+                                     std::vector<char>& non_normal, const UntangleOptions& options = {});
+
+}  // namespace nmc

@@ -1,0 +1,146 @@
+// The untangling of a remesh's flipped faces (src/remesh/untangle.h).
+#include "remesh/untangle.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "nmc/generate.h"
+#include "nmc/metric.h"
+#include "support/semi_regular_families.h"
+#include "wavelet/stencil.h"
+#include "wavelet/wavelet.h"
+
+namespace nmc {
+namespace {
+
+using test::pierce_sphere_from;
+using test::pierced_sphere;
+using test::SphereHierarchy;
+
+std::size_t count_flipped(const InputSurface& input, const SemiRegularMesh& mesh, const std::vector<Vec3d>& positions) {
+  std::size_t flipped = 0;
+  for (const Triangle& t : mesh.extract(positions).triangles) {
+    std::uint32_t hint = kNoIndex;
+    flipped += input.turned_over(positions[t[0]], positions[t[1]], positions[t[2]], hint);
+  }
+  return flipped;
+}
+
+// The largest tangential part of a Butterfly detail over the vertices
+// flagged normal.
+double max_tangential_of_normal(const SemiRegularMesh& mesh, const std::vector<Vec3d>& positions,
+                                const std::vector<char>& non_normal) {
+  const WaveletCoefficients c = forward_transform(mesh, positions, WaveletTransform::Butterfly).value();
+  double worst = 0;
+  for (std::size_t v = mesh.num_base_vertices(); v < mesh.num_vertices(); ++v)
+    if (!non_normal[v]) {
+      const Vec3d& d = c.details[v - mesh.num_base_vertices()];
+      worst = std::max(worst, std::hypot(d.y, d.z));
+    }
+  return worst;
+}
+
+// A pierced unit sphere (3 levels) with one level-2 vertex pushed past the
+// end of its parent edge, 1.5 times its distance from it, and back onto the
+// sphere; the finer levels pierced again from there. The pushed vertex is
+// off its line (non-normal), every other odd vertex normal, and the faces
+// around the pushed vertex and its descendants turn over.
+struct Folded {
+  SphereHierarchy h;
+  std::vector<char> non_normal;
+  std::uint32_t pushed = 0;
+};
+Folded folded_sphere() {
+  Folded f{pierced_sphere(3, 1.0), {}, 0};
+  const SemiRegularMesh& mesh = f.h.mesh;
+  const std::vector<std::size_t> offsets = level_vertex_offsets(mesh);
+  f.pushed = static_cast<std::uint32_t>(offsets[1]);  // the first vertex born at level 2
+  const EdgeRef e = mesh.parent_edge(f.pushed);
+  const Vec3d a = f.h.positions[mesh.corners(1, e.face)[e.k]];
+  const Vec3d p = a + 1.5 * (a - f.h.positions[f.pushed]);
+  f.h.positions[f.pushed] = p / norm(p);
+  pierce_sphere_from(mesh, f.h.positions, static_cast<std::uint32_t>(offsets[2]));
+  f.non_normal.assign(mesh.num_vertices(), 0);
+  f.non_normal[f.pushed] = 1;
+  return f;
+}
+
+// The fold is undone: no face turned over (measured: 8 before, 0
+// after), the surface comes closer to the sphere (59.76 -> 60.25 dB: the
+// fold covers a small part of it), every vertex still flagged normal
+// has a Butterfly detail without tangential parts, and the non-normal flags
+// grow by at most the vertices moved.
+TEST(Untangle, UndoesAFoldAndKeepsTheOthersNormal) {
+  Folded f = folded_sphere();
+  const TriangleMesh input = make_icosphere(5);
+  Result<InputSurface> surface = InputSurface::build(input, 2);
+  ASSERT_TRUE(surface.ok()) << surface.status().message();
+  const std::size_t before = count_flipped(*surface, f.h.mesh, f.h.positions);
+  ASSERT_GE(before, 4u);  // the test means something
+  EXPECT_LE(max_tangential_of_normal(f.h.mesh, f.h.positions, f.non_normal), 1e-12);
+  MetricOptions metric;
+  metric.samples = 100000;
+  const double psnr_before = measure_error(input, f.h.mesh.extract(f.h.positions), metric).value().psnr_db();
+
+  const UntangleStats stats = untangle_flipped_faces(*surface, f.h.mesh, f.h.positions, f.non_normal);
+  EXPECT_EQ(stats.flipped_before, before);
+  EXPECT_EQ(stats.flipped_after, count_flipped(*surface, f.h.mesh, f.h.positions));
+  EXPECT_EQ(stats.flipped_after, 0u);
+  EXPECT_GE(stats.moved_vertices + stats.followed_vertices, 1u);
+  EXPECT_LE(max_tangential_of_normal(f.h.mesh, f.h.positions, f.non_normal), 1e-12);
+  std::size_t flagged = 0;
+  for (char c : f.non_normal) flagged += c != 0;
+  EXPECT_LE(flagged, 1 + stats.moved_vertices);
+  const double psnr_after = measure_error(input, f.h.mesh.extract(f.h.positions), metric).value().psnr_db();
+  EXPECT_GT(psnr_after, psnr_before + 0.2) << psnr_before << " -> " << psnr_after;
+}
+
+// With no budget for non-normal vertices, no vertex leaves its line: the
+// flags stay as they were and every normal vertex stays normal.
+TEST(Untangle, ANormalityBudgetOfZeroMovesVerticesOnlyAlongTheirLines) {
+  Folded f = folded_sphere();
+  const std::vector<char> flags = f.non_normal;
+  const TriangleMesh input = make_icosphere(5);
+  Result<InputSurface> surface = InputSurface::build(input, 2);
+  ASSERT_TRUE(surface.ok());
+  UntangleOptions options;
+  options.max_non_normal_fraction = 0;
+  const UntangleStats stats = untangle_flipped_faces(*surface, f.h.mesh, f.h.positions, f.non_normal, options);
+  EXPECT_EQ(f.non_normal, flags);
+  EXPECT_LE(stats.flipped_after, stats.flipped_before);
+  EXPECT_LE(max_tangential_of_normal(f.h.mesh, f.h.positions, f.non_normal), 1e-12);
+  // Base vertices are not odd vertices: they may move.
+  for (std::uint32_t v = static_cast<std::uint32_t>(f.h.mesh.num_base_vertices()); v < f.h.mesh.num_vertices(); ++v)
+    if (f.non_normal[v] && v != f.pushed) ADD_FAILURE() << v;
+}
+
+// Nothing turned over: nothing moves, bit for bit.
+TEST(Untangle, NothingFlippedNothingMoves) {
+  SphereHierarchy h = pierced_sphere(3, 0.6);
+  const std::vector<Vec3d> before = h.positions;
+  std::vector<char> non_normal(h.mesh.num_vertices(), 0);
+  const TriangleMesh input = make_icosphere(5);  // outlives the query
+  Result<InputSurface> surface = InputSurface::build(input, 2);
+  ASSERT_TRUE(surface.ok());
+  const UntangleStats stats = untangle_flipped_faces(*surface, h.mesh, h.positions, non_normal);
+  EXPECT_EQ(stats.flipped_before, 0u);
+  EXPECT_EQ(stats.moved_vertices, 0u);
+  EXPECT_EQ(h.positions, before);
+}
+
+// The same input gives the same positions.
+TEST(Untangle, IsDeterministic) {
+  Folded a = folded_sphere(), b = folded_sphere();
+  const TriangleMesh input = make_icosphere(5);  // outlives the query
+  Result<InputSurface> surface = InputSurface::build(input, 2);
+  ASSERT_TRUE(surface.ok());
+  untangle_flipped_faces(*surface, a.h.mesh, a.h.positions, a.non_normal);
+  untangle_flipped_faces(*surface, b.h.mesh, b.h.positions, b.non_normal);
+  EXPECT_EQ(a.h.positions, b.h.positions);
+  EXPECT_EQ(a.non_normal, b.non_normal);
+}
+
+}  // namespace
+}  // namespace nmc
