@@ -29,6 +29,13 @@ constexpr double kLineSteps[] = {0.05, 0.1, 0.2, 0.35};
 // meet the input within this times its old detail's length of the point
 // nearest its old position; farther, the hit may be another sheet.
 constexpr double kMaxFollowRatio = 1.0;
+// Fractions of the half-turn about the opposite edge tried by a single move
+// where no step towards the ring's centroid helps. Measured (2026-12-21,
+// flipped faces and PSNR; none: horse 85, 90.58 dB, skull 95, fandisk 77):
+// 1/4 and 1/2: horse 56, 90.62 dB, skull 61, fandisk 47; with the whole
+// half-turn too: horse 49 but 90.38 dB, skull 58, fandisk 41, and the folded
+// sphere of untangle_test.cpp unfolded 4 dB farther from the sphere.
+constexpr double kMirrorFractions[] = {0.25, 0.5};
 // Cluster smoothing (untangle.h, 2): passes over the faces still flipped,
 // rings the clusters grow by, and steps per cluster. Measured (2026-12-21,
 // flipped faces after the whole step; no untangling: bunny 101, skull 305,
@@ -38,6 +45,9 @@ constexpr double kMaxFollowRatio = 1.0;
 // 769) and -0.7 dB. With base vertices movable too (and the line moves
 // first, below): bunny 12, skull 95, fandisk 77.
 constexpr int kSmoothPasses = 3;
+// Passes of single moves, each over the faces still flipped, until one makes
+// no move.
+constexpr int kSingleRounds = 4;
 constexpr int kGrowRings = 2;
 constexpr int kSmoothIterations = 10;
 
@@ -110,7 +120,8 @@ class Untangler {
     UntangleStats stats;
     stats.flipped_before = count_all();
     if (stats.flipped_before == 0) return stats;
-    single_moves();
+    for (int round = 0; round < kSingleRounds && single_moves() > 0; ++round) {
+    }
     for (int pass = 0; pass < kSmoothPasses; ++pass)
       if (!smooth_clusters()) break;
     stats.flipped_after = count_all();
@@ -248,7 +259,9 @@ class Untangler {
     clear_journal();
   }
 
-  void single_moves() {
+  // One pass of single moves over the flipped faces; returns the moves made.
+  std::size_t single_moves() {
+    std::size_t moves = 0;
     for (std::uint32_t f = 0; f < triangles_.size(); ++f) {
       if (!flipped(f)) continue;
       for (std::uint32_t v : triangles_[f]) {
@@ -280,6 +293,7 @@ class Untangler {
             set(v, best_point);
             follow(v);
             commit({});
+            ++moves;
             continue;
           }
         }
@@ -290,14 +304,35 @@ class Untangler {
           attempt(input_.closest_point(target, hint));
           if (!on_surface_) attempt(target);
         }
+        if (best == 0) {
+          // Across the opposite edge (the half-turn about it, in part),
+          // only where nothing nearer helped.
+          Vec3d pb{}, pc{};
+          for (int k = 0; k < 3; ++k)
+            if (triangles_[f][k] == v) {
+              pb = pos_[triangles_[f][(k + 1) % 3]];
+              pc = pos_[triangles_[f][(k + 2) % 3]];
+            }
+          const Vec3d edge = pc - pb;
+          const double len2 = dot(edge, edge);
+          if (len2 > 0) {
+            const Vec3d foot = pb + (dot(from - pb, edge) / len2) * edge;
+            for (double a : kMirrorFractions) {
+              std::uint32_t hint = kNoIndex;
+              attempt(input_.closest_point(foot - a * (from - foot), hint));
+            }
+          }
+        }
         if (best < 0) {
           set(v, best_point);
           follow(v);
           const std::uint32_t moved[] = {v};
           commit(moved);
+          ++moves;
         }
       }
     }
+    return moves;
   }
 
   // One pass of cluster smoothing; false when no face is flipped.

@@ -11,8 +11,11 @@
 //    own line of kLineSteps times its mean ring edge both ways (it stays
 //    normal); if none turns fewer faces over, the input points nearest to
 //    x + a (c − x), a = 1/4, 1/2, 3/4, 1, and those points themselves
-//    unprojected, with x the vertex and c the centroid of its ring. The best
-//    move is kept if it turns fewer faces over.
+//    unprojected, with x the vertex and c the centroid of its ring; if none
+//    helps either, the input points nearest to the vertex turned about the
+//    face's opposite edge by a quarter and a half of a half-turn. The best
+//    move is kept if it turns fewer faces over. Up to kSingleRounds passes,
+//    while one moves something.
 // 2. Cluster smoothing. The corners of the faces still flipped, grown by two
 //    rings, form clusters; each cluster's movable vertices take up to
 //    kSmoothIterations steps towards the input point nearest the midpoint of
