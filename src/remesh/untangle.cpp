@@ -26,14 +26,16 @@ constexpr double kSingleMoveBlends[] = {0.25, 0.5, 0.75, 1.0};
 // lines; fandisk 77 flipped, 89 moved instead of 312.
 constexpr double kLineSteps[] = {0.05, 0.1, 0.2, 0.35};
 // On the surface (UntangleOptions::on_surface), a follower's new line must
-// meet the input within this times its old detail's length of the point
-// nearest its old position; farther, the hit may be another sheet.
+// meet the input within this times the distance from its old position to its
+// new prediction of the line's point nearest that position; farther, the hit
+// may be another sheet.
 constexpr double kMaxFollowRatio = 1.0;
-// Fractions of the half-turn about the opposite edge tried by a single move
-// where no step towards the ring's centroid helps. Measured (2026-12-21,
+// A single move where no step towards the ring's centroid helps tries the
+// vertex reflected through its face's opposite edge (the line through it),
+// at these fractions of its distance from that line on the other side. Measured (2026-12-21,
 // flipped faces and PSNR; none: horse 85, 90.58 dB, skull 95, fandisk 77):
 // 1/4 and 1/2: horse 56, 90.62 dB, skull 61, fandisk 47; with the whole
-// half-turn too: horse 49 but 90.38 dB, skull 58, fandisk 41, and the folded
+// reflection (1) too: horse 49 but 90.38 dB, skull 58, fandisk 41, and the folded
 // sphere of untangle_test.cpp unfolded 4 dB farther from the sphere.
 constexpr double kMirrorFractions[] = {0.25, 0.5};
 // Cluster smoothing (untangle.h, 2): passes over the faces still flipped,
@@ -100,6 +102,7 @@ class Untangler {
     }
     readers_ = build_adjacency(n, pairs);
     in_journal_.assign(n, 0);
+    moved_.assign(n, 0);
     queued_.assign(n, 0);
     face_mark_.assign(triangles_.size(), 0);
     const std::size_t odd = n - mesh.num_base_vertices();
@@ -111,8 +114,8 @@ class Untangler {
         lo[c] = std::min(lo[c], p[c]);
         hi[c] = std::max(hi[c], p[c]);
       }
-    // On the input to rounding: the remesher's pierced vertices are within
-    // 1e-9 of the diagonal (remesh_test.cpp).
+    // A follower on the input (on_surface) to within 1e-11 of the diagonal:
+    // well inside the 1e-9 that remesh_test.cpp asks of pierced vertices.
     tolerance_ = 1e-11 * norm(hi - lo);
   }
 
@@ -125,14 +128,18 @@ class Untangler {
     for (int pass = 0; pass < kSmoothPasses; ++pass)
       if (!smooth_clusters()) break;
     stats.flipped_after = count_all();
-    stats.moved_vertices = moved_;
-    stats.followed_vertices = followed_;
+    for (std::size_t v = 0; v < moved_.size(); ++v) {
+      stats.moved_vertices += moved_[v] == 1;
+      stats.followed_vertices += moved_[v] == 2;
+    }
     return stats;
   }
 
  private:
   // Base vertices move too (bunny 19 -> 12 flipped faces, skull 101 -> 95);
-  // boundary vertices stay on the input's boundary curve.
+  // boundary vertices are not moved (their descendants follow as the others,
+  // and a boundary odd vertex that is normal, pierced along its line where
+  // the boundary cut failed, follows its line like any normal vertex).
   bool movable(std::uint32_t v) const { return !mesh_.is_boundary_vertex(v); }
   bool flipped(std::uint32_t f) const {
     const Triangle& t = triangles_[f];
@@ -246,17 +253,25 @@ class Untangler {
     for (Change& c : journal_) std::swap(pos_[c.v], c.old);
     return after - before;
   }
-  // Commits the journal: moved vertices (the `moves`) become non-normal.
+  // Commits the journal: moved odd vertices (the `moves`) become
+  // non-normal; every vertex changed is recorded once (moved_: 1 moved off
+  // its line or a base vertex moved, 2 moved along its line only).
   void commit(std::span<const std::uint32_t> moves) {
     for (std::uint32_t v : moves) {
       if (v >= mesh_.num_base_vertices() && !non_normal_[v]) {
         non_normal_[v] = 1;
         ++non_normal_count_;
       }
-      ++moved_;
+      moved_[v] = 1;
     }
-    followed_ += journal_.size() - moves.size();
+    for (const Change& c : journal_)
+      if (moved_[c.v] == 0) moved_[c.v] = 2;
     clear_journal();
+  }
+  // Off its line within the budget: a normal odd vertex that would become
+  // non-normal needs room in it (base vertices are not odd vertices).
+  bool within_budget(std::uint32_t v, std::size_t pending = 0) const {
+    return v < mesh_.num_base_vertices() || non_normal_[v] || non_normal_count_ + pending < budget_;
   }
 
   // One pass of single moves over the flipped faces; returns the moves made.
@@ -297,7 +312,7 @@ class Untangler {
             continue;
           }
         }
-        if (!non_normal_[v] && non_normal_count_ >= budget_) continue;
+        if (!within_budget(v)) continue;
         for (double a : kSingleMoveBlends) {
           const Vec3d target = from + a * (centroid - from);
           std::uint32_t hint = kNoIndex;
@@ -387,11 +402,8 @@ class Untangler {
     std::vector<std::uint32_t> members;
     std::size_t extra = 0;  // normal members that would become non-normal
     for (std::uint32_t v : cluster) {
-      if (!movable(v)) continue;
-      if (!non_normal_[v]) {
-        if (non_normal_count_ + extra >= budget_) continue;
-        ++extra;
-      }
+      if (!movable(v) || !within_budget(v, extra)) continue;
+      if (v >= mesh_.num_base_vertices() && !non_normal_[v]) ++extra;
       members.push_back(v);
     }
     if (members.empty()) return;
@@ -435,7 +447,8 @@ class Untangler {
   std::vector<Change> journal_;
   std::vector<char> in_journal_, queued_, face_mark_;
   Stencil stencil_;
-  std::size_t non_normal_count_ = 0, budget_ = 0, moved_ = 0, followed_ = 0;
+  std::size_t non_normal_count_ = 0, budget_ = 0;
+  std::vector<std::uint8_t> moved_;  // per vertex, see commit()
   const bool on_surface_;
   double tolerance_ = 0;
   bool follow_failed_ = false;  // a descendant could not follow (on_surface_) since the last revert or commit

@@ -12,12 +12,12 @@
 //    normal); if none turns fewer faces over, the input points nearest to
 //    x + a (c − x), a = 1/4, 1/2, 3/4, 1, and those points themselves
 //    unprojected, with x the vertex and c the centroid of its ring; if none
-//    helps either, the input points nearest to the vertex turned about the
-//    face's opposite edge by a quarter and a half of a half-turn. The best
-//    move is kept if it turns fewer faces over. Up to kSingleRounds passes,
-//    while one moves something.
-// 2. Cluster smoothing. The corners of the faces still flipped, grown by two
-//    rings, form clusters; each cluster's movable vertices take up to
+//    helps either, the input points nearest to the vertex reflected through
+//    the face's opposite edge, at 1/4 and 1/2 of its distance from it on the
+//    other side. The best move is kept if it turns fewer faces over. Up to
+//    kSingleRounds (4) passes, while one moves something.
+// 2. Cluster smoothing, kSmoothPasses (3) passes. The corners of the faces
+//    still flipped, grown by two rings, form clusters; each cluster's movable vertices take up to
 //    kSmoothIterations steps towards the input point nearest the midpoint of
 //    themselves and their ring's centroid, and the step count that turns the
 //    fewest faces over is kept if it turns fewer than before.
@@ -53,8 +53,8 @@ struct UntangleOptions {
 
 struct UntangleStats {
   std::size_t flipped_before = 0, flipped_after = 0;  // output faces turned over (InputSurface::turned_over)
-  std::size_t moved_vertices = 0;     // vertices moved off their lines (odd ones now non-normal), base vertices moved
-  std::size_t followed_vertices = 0;  // normal vertices moved along their lines (line moves, descendants following)
+  std::size_t moved_vertices = 0;     // distinct vertices moved off their lines (odd ones now non-normal) or base vertices moved
+  std::size_t followed_vertices = 0;  // distinct others moved along their lines (line moves, descendants following)
 };
 
 // Untangles (mesh, positions) against `input` as above; `non_normal` (one

@@ -217,8 +217,8 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   EXPECT_GT(j["psnr_db"].get<double>(), 67.0);
   EXPECT_LT(j["non_normal_fraction"].get<double>(), 0.07);
   // The untangling against none (--no-untangle): measured (Release,
-  // 2026-12-21) 2 against 91 flipped faces of ~15K, 206 vertices moved,
-  // non-normal 4.6 -> 5.6 %, 71.38 -> 71.33 dB.
+  // 2026-12-21) 0 against 91 flipped faces of ~15K, 84 vertices moved,
+  // non-normal 4.6 -> 4.9 %, 71.38 -> 71.36 dB.
   nlohmann::json tangled =
       run_json("remesh -q --json --no-untangle --metric-samples 20000 --base-vertices 92 " + in + " -o " + dir + "/t.ply");
   ASSERT_FALSE(tangled.is_discarded());

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "nmc/generate.h"
@@ -109,11 +110,58 @@ TEST(Untangle, ANormalityBudgetOfZeroMovesVerticesOnlyAlongTheirLines) {
   options.max_non_normal_fraction = 0;
   const UntangleStats stats = untangle_flipped_faces(*surface, f.h.mesh, f.h.positions, f.non_normal, options);
   EXPECT_EQ(f.non_normal, flags);
-  EXPECT_LE(stats.flipped_after, stats.flipped_before);
+  // The pushed vertex is non-normal already, so it may still move: measured
+  // 8 flipped faces -> 0.
+  EXPECT_EQ(stats.flipped_after, 0u);
   EXPECT_LE(max_tangential_of_normal(f.h.mesh, f.h.positions, f.non_normal), 1e-12);
   // Base vertices are not odd vertices: they may move.
   for (std::uint32_t v = static_cast<std::uint32_t>(f.h.mesh.num_base_vertices()); v < f.h.mesh.num_vertices(); ++v)
     if (f.non_normal[v] && v != f.pushed) ADD_FAILURE() << v;
+}
+
+// On the surface (a remesh without the fit): every vertex the untangling
+// moves lies on the input afterwards (moved ones at input points, followers
+// where their new line meets it), and the normal ones stay normal. The
+// sphere's own vertices lie on the unit sphere, not on the icosphere input,
+// so only the changed ones are checked.
+TEST(Untangle, OnTheSurfaceEveryChangedVertexLiesOnTheInput) {
+  Folded f = folded_sphere();
+  const std::vector<Vec3d> before = f.h.positions;
+  const TriangleMesh input = make_icosphere(5);
+  Result<InputSurface> surface = InputSurface::build(input, 2);
+  ASSERT_TRUE(surface.ok());
+  UntangleOptions options;
+  options.on_surface = true;
+  const UntangleStats stats = untangle_flipped_faces(*surface, f.h.mesh, f.h.positions, f.non_normal, options);
+  EXPECT_LT(stats.flipped_after, stats.flipped_before);
+  std::size_t changed = 0;
+  for (std::size_t v = 0; v < before.size(); ++v) {
+    if (f.h.positions[v] == before[v]) continue;
+    ++changed;
+    std::uint32_t hint = kNoIndex;
+    EXPECT_LE(surface->distance(f.h.positions[v], hint), 1e-9) << v;
+  }
+  EXPECT_GE(changed, 1u);
+  EXPECT_EQ(changed, stats.moved_vertices + stats.followed_vertices);
+  EXPECT_LE(max_tangential_of_normal(f.h.mesh, f.h.positions, f.non_normal), 1e-12);
+}
+
+// InputSurface::line_hit_near on a unit icosphere: a line through the
+// centre meets it where the line's point lies on the input (to 1e-12) and
+// on the line; a line that misses the sphere gives nothing.
+TEST(InputSurface, LineHitNear) {
+  const TriangleMesh input = make_icosphere(3);
+  Result<InputSurface> surface = InputSurface::build(input, 1);
+  ASSERT_TRUE(surface.ok());
+  const Vec3d d = Vec3d{0.3, 0.5, 0.8} / norm(Vec3d{0.3, 0.5, 0.8});
+  const std::optional<Vec3d> hit = surface->line_hit_near({0, 0, 0}, d, 1.1 * d, 1e-12);
+  ASSERT_TRUE(hit.has_value());
+  std::uint32_t hint = kNoIndex;
+  EXPECT_LE(surface->distance(*hit, hint), 1e-12);
+  EXPECT_LE(norm(cross(*hit, d)), 1e-12);
+  EXPECT_GT(dot(*hit, d), 0.9);  // the crossing near the start, not the far one
+  EXPECT_LE(norm(*hit), 1.0 + 1e-12);
+  EXPECT_FALSE(surface->line_hit_near({5, 0, 0}, {0, 0, 1}, {5, 0, 0}, 1e-12).has_value());
 }
 
 // Nothing turned over: nothing moves, bit for bit.
