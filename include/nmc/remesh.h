@@ -62,7 +62,7 @@ struct RemeshOptions {
   bool pierce = true;             // false: every new vertex at its parametric midpoint (MAPS-style remesh)
   bool fit = true;                // least-squares normal offsets (see above; with pierce only); false: vertices on the input
   bool unfold = true;             // fold repair: a new vertex that turns its faces over moves (see above; with pierce only)
-  bool untangle = true;           // last: vertices of faces still turned over move along the input (see above)
+  bool untangle = true;           // last: vertices of faces still turned over move along the input (see above; with pierce only)
   bool quiet = true;              // progress on stderr
   Status validate() const;
 };

@@ -1297,7 +1297,11 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
       }
       best->stats.seconds_fit = elapsed(fit_start);
     }
-    if (options.untangle) {
+    // Not the parametric remesh: it stands for the MAPS remeshes, every
+    // vertex at its parametric midpoint (and all of them non-normal, the
+    // budget would leave only the base to move, without followers: the
+    // dinosaur's parametric curve lost 1.5 dB at 4 bpv when it ran).
+    if (options.untangle && options.pierce) {
       const auto untangle_start = std::chrono::steady_clock::now();
       if (!options.quiet) std::fprintf(stderr, "nmc: remesh: untangle\n");
       UntangleOptions untangle;
