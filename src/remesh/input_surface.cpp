@@ -44,7 +44,7 @@ Vec3d InputSurface::smoothed_normal(Vec3d p, std::uint32_t& hint) const {
 
 std::optional<Vec3d> InputSurface::line_hit_near(Vec3d origin, Vec3d direction, Vec3d start, double tolerance) const {
   Vec3d x = start;
-  std::uint32_t hint = 0xffffffffu;  // no hint
+  std::uint32_t hint = kNoTriangle;  // no hint
   for (int step = 0; step <= kLineHitSteps; ++step) {
     const Vec3d q = closest_point(x, hint);
     if (norm(q - x) <= tolerance) return x;

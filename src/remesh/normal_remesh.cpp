@@ -1309,9 +1309,7 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
       const UntangleStats untangled =
           untangle_flipped_faces(surface, best->surface->mesh, best->surface->positions, best->non_normal, untangle);
       best->stats.untangled_vertices = untangled.moved_vertices;
-      best->stats.non_normal = 0;
-      for (std::size_t v = best->surface->mesh.num_base_vertices(); v < best->non_normal.size(); ++v)
-        best->stats.non_normal += best->non_normal[v] != 0;
+      best->stats.non_normal += untangled.non_normal_added;
       best->stats.seconds_untangle = elapsed(untangle_start);
     }
     best->stats.flipped_faces =

@@ -10,7 +10,6 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
-#include <queue>
 #include <span>
 
 #include "wavelet/stencil.h"
@@ -78,7 +77,12 @@ class Untangler {
             std::vector<char>& non_normal, const UntangleOptions& options)
       : input_(input), mesh_(mesh), pos_(positions), non_normal_(non_normal), on_surface_(options.on_surface) {
     const std::size_t n = mesh.num_vertices();
-    triangles_ = mesh.extract(std::span<const Vec3d>(positions)).triangles;
+    TriangleMesh extracted = mesh.extract(std::span<const Vec3d>(positions));
+    // A follower on the input (on_surface) to within 1e-11 of the diagonal:
+    // well inside the 1e-9 that remesh_test.cpp asks of pierced vertices.
+    // (The extraction uses every vertex, so this is the remesh's box.)
+    tolerance_ = 1e-11 * referenced_bounding_box(extracted).diagonal();
+    triangles_ = std::move(extracted.triangles);
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
     for (std::uint32_t f = 0; f < triangles_.size(); ++f)
       for (std::uint32_t v : triangles_[f]) pairs.emplace_back(v, f);
@@ -108,15 +112,7 @@ class Untangler {
     const std::size_t odd = n - mesh.num_base_vertices();
     for (std::size_t v = mesh.num_base_vertices(); v < n; ++v) non_normal_count_ += non_normal_[v] != 0;
     budget_ = static_cast<std::size_t>(options.max_non_normal_fraction * static_cast<double>(odd));
-    Vec3d lo = positions.empty() ? Vec3d{} : positions[0], hi = lo;
-    for (const Vec3d& p : positions)
-      for (int c = 0; c < 3; ++c) {
-        lo[c] = std::min(lo[c], p[c]);
-        hi[c] = std::max(hi[c], p[c]);
-      }
-    // A follower on the input (on_surface) to within 1e-11 of the diagonal:
-    // well inside the 1e-9 that remesh_test.cpp asks of pierced vertices.
-    tolerance_ = 1e-11 * norm(hi - lo);
+    initial_non_normal_ = non_normal_count_;
   }
 
   UntangleStats run() {
@@ -128,6 +124,7 @@ class Untangler {
     for (int pass = 0; pass < kSmoothPasses; ++pass)
       if (!smooth_clusters()) break;
     stats.flipped_after = count_all();
+    stats.non_normal_added = non_normal_count_ - initial_non_normal_;
     for (std::size_t v = 0; v < moved_.size(); ++v) {
       stats.moved_vertices += moved_[v] == 1;
       stats.followed_vertices += moved_[v] == 2;
@@ -151,26 +148,28 @@ class Untangler {
     for (std::uint32_t f = 0; f < triangles_.size(); ++f) n += flipped(f);
     return n;
   }
-  double ring_length(std::uint32_t v) const {
-    double sum = 0;
+  // Calls visit(u) for the other corners of every face around v (an
+  // interior neighbour twice, once per face it shares with v); returns how
+  // many calls.
+  template <class Visit>
+  int for_each_ring_corner(std::uint32_t v, Visit visit) const {
     int count = 0;
     for (std::uint32_t f : faces_of_.of(v))
       for (std::uint32_t u : triangles_[f])
         if (u != v) {
-          sum += norm(pos_[u] - pos_[v]);
+          visit(u);
           ++count;
         }
+    return count;
+  }
+  double ring_length(std::uint32_t v) const {
+    double sum = 0;
+    const int count = for_each_ring_corner(v, [&](std::uint32_t u) { sum += norm(pos_[u] - pos_[v]); });
     return count > 0 ? sum / static_cast<double>(count) : 0.0;
   }
   Vec3d ring_centroid(std::uint32_t v) const {
     Vec3d sum{};
-    int count = 0;
-    for (std::uint32_t f : faces_of_.of(v))
-      for (std::uint32_t u : triangles_[f])
-        if (u != v) {
-          sum = sum + pos_[u];
-          ++count;
-        }
+    const int count = for_each_ring_corner(v, [&](std::uint32_t u) { sum = sum + pos_[u]; });
     return count > 0 ? sum / static_cast<double>(count) : pos_[v];
   }
 
@@ -186,21 +185,24 @@ class Untangler {
   // The descendants of v that read it, in id order (canonical: a reader is
   // born after what it reads, so it has a larger id): each normal one to the
   // point of its new line nearest where it is, and so on down.
+  // (Called for every candidate of every move: the heap and the list of
+  // queued vertices are members, so that a call allocates nothing.)
   void follow(std::uint32_t v) {
-    std::priority_queue<std::uint32_t, std::vector<std::uint32_t>, std::greater<>> queue;
     auto push_readers = [&](std::uint32_t u) {
       for (std::uint32_t w : readers_.of(u))
         if (!queued_[w]) {
           queued_[w] = 1;
-          queue.push(w);
+          heap_.push_back(w);
+          std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
         }
     };
     push_readers(v);
-    std::vector<std::uint32_t> seen;
-    while (!queue.empty()) {
-      const std::uint32_t w = queue.top();
-      queue.pop();
-      seen.push_back(w);
+    seen_.clear();
+    while (!heap_.empty()) {
+      std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+      const std::uint32_t w = heap_.back();
+      heap_.pop_back();
+      seen_.push_back(w);
       if (non_normal_[w]) continue;  // not on a line: it keeps its position
       const int level = mesh_.birth_level(w) - 1;
       const EdgeRef e = mesh_.parent_edge(w);
@@ -219,7 +221,7 @@ class Untangler {
       set(w, p);
       push_readers(w);
     }
-    for (std::uint32_t w : seen) queued_[w] = 0;
+    for (std::uint32_t w : seen_) queued_[w] = 0;
   }
   void revert() {
     follow_failed_ = false;
@@ -281,7 +283,7 @@ class Untangler {
       if (!flipped(f)) continue;
       for (std::uint32_t v : triangles_[f]) {
         if (!movable(v) || !flipped(f)) continue;
-        const Vec3d from = pos_[v], centroid = ring_centroid(v);
+        const Vec3d from = pos_[v];
         int best = 0;
         Vec3d best_point = from;
         auto attempt = [&](Vec3d p) {
@@ -313,6 +315,7 @@ class Untangler {
           }
         }
         if (!within_budget(v)) continue;
+        const Vec3d centroid = ring_centroid(v);
         for (double a : kSingleMoveBlends) {
           const Vec3d target = from + a * (centroid - from);
           std::uint32_t hint = kNoIndex;
@@ -447,7 +450,8 @@ class Untangler {
   std::vector<Change> journal_;
   std::vector<char> in_journal_, queued_, face_mark_;
   Stencil stencil_;
-  std::size_t non_normal_count_ = 0, budget_ = 0;
+  std::vector<std::uint32_t> heap_, seen_;  // follow()'s min-heap of vertex ids and what it popped
+  std::size_t non_normal_count_ = 0, initial_non_normal_ = 0, budget_ = 0;
   std::vector<std::uint8_t> moved_;  // per vertex, see commit()
   const bool on_surface_;
   double tolerance_ = 0;

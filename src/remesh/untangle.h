@@ -55,6 +55,7 @@ struct UntangleStats {
   std::size_t flipped_before = 0, flipped_after = 0;  // output faces turned over (InputSurface::turned_over)
   std::size_t moved_vertices = 0;     // distinct vertices moved off their lines (odd ones now non-normal) or base vertices moved
   std::size_t followed_vertices = 0;  // distinct others moved along their lines (line moves, descendants following)
+  std::size_t non_normal_added = 0;   // odd vertices flagged non-normal by the moves
 };
 
 // Untangles (mesh, positions) against `input` as above; `non_normal` (one
