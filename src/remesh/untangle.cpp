@@ -12,6 +12,7 @@
 #include <optional>
 #include <span>
 
+#include "remesh/kernel_point.h"
 #include "wavelet/stencil.h"
 
 namespace nmc {
@@ -51,6 +52,18 @@ constexpr int kSmoothPasses = 3;
 constexpr int kSingleRounds = 4;
 constexpr int kGrowRings = 2;
 constexpr int kSmoothIterations = 10;
+// A max-min-area move (untangle.h, 3) is kept only if the L2 error of the
+// faces it changes (area times the mean squared distance of their edge
+// midpoints and centroid from the input) stays within kErrorGrowth times
+// what it was, plus kErrorFloor of the diagonal as a distance over a face of
+// mean area, so that faces on the input may move at all; of the moves that
+// turn the fewest faces over, the one that adds the least error is kept.
+// Measured (2026-12-21): as the last stage, a bound of 2, 4 or none changes
+// the flipped faces of skull / fandisk / horse / bunny by at most one and
+// the PSNR by 0.01 dB; tried first among the single moves without the
+// bound, these points lost fandisk 5.7 dB (with it: 78.70 dB, 34 faces).
+constexpr double kErrorGrowth = 4.0;
+constexpr double kErrorFloor = 1e-5;
 
 // Compressed adjacency: the items of key k are items[offsets[k] .. offsets[k+1]).
 struct Adjacency {
@@ -81,7 +94,15 @@ class Untangler {
     // A follower on the input (on_surface) to within 1e-11 of the diagonal:
     // well inside the 1e-9 that remesh_test.cpp asks of pierced vertices.
     // (The extraction uses every vertex, so this is the remesh's box.)
-    tolerance_ = 1e-11 * referenced_bounding_box(extracted).diagonal();
+    const double diag = referenced_bounding_box(extracted).diagonal();
+    tolerance_ = 1e-11 * diag;
+    {
+      double area = 0;
+      for (const Triangle& t : extracted.triangles)
+        area += 0.5 * norm(cross(extracted.positions[t[1]] - extracted.positions[t[0]], extracted.positions[t[2]] - extracted.positions[t[0]]));
+      if (!extracted.triangles.empty())
+        error_floor_ = area / static_cast<double>(extracted.triangles.size()) * kErrorFloor * kErrorFloor * diag * diag;
+    }
     triangles_ = std::move(extracted.triangles);
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
     for (std::uint32_t f = 0; f < triangles_.size(); ++f)
@@ -123,6 +144,19 @@ class Untangler {
     }
     for (int pass = 0; pass < kSmoothPasses; ++pass)
       if (!smooth_clusters()) break;
+    // Max-min-area moves last, on what the others left (untangle.h, 3).
+    // Measured (2026-12-21, flipped faces, skull / fandisk / horse / bunny;
+    // without them 61 / 47 / 56 / 19): 51 / 38 / 47 / 16, PSNR within
+    // 0.01 dB. Tried first among the single moves: 43 / 35 / 43 / 16, but
+    // the folded sphere of untangle_test.cpp unfolded 1.3 dB farther from the
+    // sphere than it was folded. In Remesher::unfold too (new vertices,
+    // within their diamonds): 46 / 45 / 51 / 16, fandisk 10.1 % non-normal.
+    // Not kept either: re-embedding each cluster grown by 1-4 rings as the
+    // harmonic (uniform Tutte) patch over its fixed ring, taken onto the
+    // input along their mean normal: skull 61 -> 60; the patches are not
+    // flat, and their projected rings not convex, so the Tutte map folds.
+    for (int round = 0; round < kSingleRounds && single_moves(true) > 0; ++round) {
+    }
     stats.flipped_after = count_all();
     stats.non_normal_added = non_normal_count_ - initial_non_normal_;
     for (std::size_t v = 0; v < moved_.size(); ++v) {
@@ -171,6 +205,30 @@ class Untangler {
     Vec3d sum{};
     const int count = for_each_ring_corner(v, [&](std::uint32_t u) { sum = sum + pos_[u]; });
     return count > 0 ? sum / static_cast<double>(count) : pos_[v];
+  }
+
+  // The max-min-area point of v (kernel_point.h) in the plane through v
+  // orthogonal to the input's normal at v, each face's area measured along
+  // that normal (per_face false) or along the input's normal at the face's
+  // centroid, as the flipped-face test does (per_face true).
+  std::optional<Vec3d> kernel_point(std::uint32_t v, bool per_face) {
+    std::uint32_t hint = kNoIndex;
+    const Vec3d m = input_.smoothed_normal(pos_[v], hint);
+    if (!(norm(m) > 0)) return std::nullopt;
+    const Vec3d n = m / norm(m);
+    kernel_faces_.clear();
+    for (std::uint32_t f : faces_of_.of(v)) {
+      const Triangle& t = triangles_[f];
+      int k = 0;
+      while (t[k] != v) ++k;
+      Vec3d nf = n;
+      if (per_face) {
+        const Vec3d mf = input_.smoothed_normal((pos_[t[0]] + pos_[t[1]] + pos_[t[2]]) / 3.0, hint);
+        if (norm(mf) > 0) nf = mf / norm(mf);
+      }
+      kernel_faces_.push_back({pos_[t[(k + 1) % 3]], pos_[t[(k + 2) % 3]], nf});
+    }
+    return max_min_area_point(pos_[v], n, kernel_faces_);
   }
 
   // ---- tentative changes: every position written goes through set(), so
@@ -255,6 +313,33 @@ class Untangler {
     for (Change& c : journal_) std::swap(pos_[c.v], c.old);
     return after - before;
   }
+  // The L2 error of a face: its area times the mean squared distance from
+  // the input of its edge midpoints and centroid.
+  double face_error(std::uint32_t f) const {
+    const Triangle& t = triangles_[f];
+    const Vec3d a = pos_[t[0]], b = pos_[t[1]], c = pos_[t[2]];
+    const Vec3d samples[] = {0.5 * (a + b), 0.5 * (b + c), 0.5 * (c + a), (a + b + c) / 3.0};
+    double s2 = 0;
+    std::uint32_t hint = kNoIndex;
+    for (const Vec3d& q : samples) {
+      const double d = input_.distance(q, hint);
+      s2 += d * d;
+    }
+    return 0.5 * norm(cross(b - a, c - a)) * s2 / 4.0;
+  }
+  // The journal's change of the L2 error over the faces it touches (after
+  // minus before), or nullopt if the error after is more than kErrorGrowth
+  // times the error before plus error_floor_ per face.
+  std::optional<double> error_change() {
+    const std::vector<std::uint32_t> faces = changed_faces();
+    double after = 0, before = 0;
+    for (std::uint32_t f : faces) after += face_error(f);
+    for (Change& c : journal_) std::swap(pos_[c.v], c.old);
+    for (std::uint32_t f : faces) before += face_error(f);
+    for (Change& c : journal_) std::swap(pos_[c.v], c.old);
+    if (after > kErrorGrowth * before + error_floor_ * static_cast<double>(faces.size())) return std::nullopt;
+    return after - before;
+  }
   // Commits the journal: moved odd vertices (the `moves`) become
   // non-normal; every vertex changed is recorded once (moved_: 1 moved off
   // its line or a base vertex moved, 2 moved along its line only).
@@ -277,25 +362,54 @@ class Untangler {
   }
 
   // One pass of single moves over the flipped faces; returns the moves made.
-  std::size_t single_moves() {
+  // With `kernel`, the candidates are the max-min-area points alone.
+  std::size_t single_moves(bool kernel = false) {
     std::size_t moves = 0;
     for (std::uint32_t f = 0; f < triangles_.size(); ++f) {
       if (!flipped(f)) continue;
       for (std::uint32_t v : triangles_[f]) {
         if (!movable(v) || !flipped(f)) continue;
         const Vec3d from = pos_[v];
+        // The best candidate: the fewest faces turned over, then (kernel
+        // moves) the smallest change of the error, within its bound.
         int best = 0;
+        double best_error = 0;
         Vec3d best_point = from;
         auto attempt = [&](Vec3d p) {
           set(v, p);
           follow(v);
           const int d = follow_failed_ ? 0 : delta();
-          revert();
-          if (d < best) {
-            best = d;
-            best_point = p;
+          if (!kernel) {
+            if (d < best) {
+              best = d;
+              best_point = p;
+            }
+          } else if (d < 0 && d <= best) {
+            if (const std::optional<double> e = error_change(); e && (d < best || *e < best_error)) {
+              best = d;
+              best_error = *e;
+              best_point = p;
+            }
           }
+          revert();
         };
+        if (kernel) {
+          if (!within_budget(v)) continue;
+          for (const bool per_face : {false, true})
+            if (const std::optional<Vec3d> k = kernel_point(v, per_face)) {
+              std::uint32_t hint = kNoIndex;
+              attempt(input_.closest_point(*k, hint));
+              if (!on_surface_) attempt(*k);
+            }
+          if (best < 0) {
+            set(v, best_point);
+            follow(v);
+            const std::uint32_t moved[] = {v};
+            commit(moved);
+            ++moves;
+          }
+          continue;
+        }
         // First along the vertex's own line (a normal vertex stays normal).
         if (!on_surface_ && v >= mesh_.num_base_vertices() && !non_normal_[v]) {
           const int level = mesh_.birth_level(v) - 1;
@@ -456,7 +570,8 @@ class Untangler {
   const bool on_surface_;
   double tolerance_ = 0;
   bool follow_failed_ = false;  // a descendant could not follow (on_surface_) since the last revert or commit
-
+  double error_floor_ = 0;       // per face, see error_change()
+  std::vector<KernelFace> kernel_faces_;  // kernel_point()'s scratch
 };
 
 }  // namespace

@@ -14,13 +14,23 @@
 //    unprojected, with x the vertex and c the centroid of its ring; if none
 //    helps either, the input points nearest to the vertex reflected through
 //    the face's opposite edge, at 1/4 and 1/2 of its distance from it on the
-//    other side. The best move is kept if it turns fewer faces over. Up to
-//    kSingleRounds (4) passes, while one moves something.
+//    other side. Up to kSingleRounds (4) passes, while one moves something.
 // 2. Cluster smoothing, kSmoothPasses (3) passes. The corners of the faces
 //    still flipped, grown by two rings, form clusters; each cluster's movable vertices take up to
 //    kSmoothIterations steps towards the input point nearest the midpoint of
 //    themselves and their ring's centroid, and the step count that turns the
 //    fewest faces over is kept if it turns fewer than before.
+// 3. Max-min-area moves. For each face still flipped, each movable corner
+//    tries the points of kernel_point.h: the point of the plane through it
+//    orthogonal to the input's normal there where the smallest signed area
+//    of its faces is largest, the areas measured along that normal or along
+//    the input's normal at each face's centroid (as the flipped-face test
+//    does); each point on the input and, with the fit, as it is. Up to
+//    kSingleRounds passes, as in 1.
+// Every move is kept only if it turns fewer faces over and keeps the L2
+// error of the faces it changes within a bound (kErrorGrowth in
+// untangle.cpp); of a vertex's candidates, the one with the fewest faces
+// turned over, then the least added error, is kept.
 // A moved vertex leaves its line: it becomes non-normal. Its descendants do
 // not: every normal vertex whose Butterfly stencil or frame reads a moved
 // vertex (and so on down the hierarchy) goes to the point of its new line
