@@ -56,17 +56,23 @@ std::vector<CsvRow> parse_csv(const std::string& text, std::string& header) {
   return rows;
 }
 
-// The whole pipeline on a small molecule (about 5K vertices). Samples are few
-// and the flatness is the old 1e-3 (2e-4 gives this molecule up to 10x the
-// vertices, for no gain: end_to_end_test.cpp) and the base size is forced
-// (23, as in end_to_end_test.cpp: 2 remeshes instead of 6) so that it stays
-// short under the sanitizers.
+// The whole pipeline on a small molecule (about 5K vertices). The flatness
+// is the old 1e-3 (2e-4 gives this molecule up to 10x the vertices, for no
+// gain: end_to_end_test.cpp) and the base size is forced (23, as in
+// end_to_end_test.cpp: 2 remeshes instead of 6) so that it stays short under
+// the sanitizers. The metric's samples set the monotonicity tolerance: near
+// full rate the curve is flat, and the sampling noise is what remains.
+// Measured (5534745, Butterfly, against 400K samples): at 20K samples the
+// prefix of 7,587 bytes read 69.504 dB against 69.326, and the curve seemed
+// to drop 0.11 dB to 10,116 bytes while it rises 0.11; at 100K samples the
+// four points from 5,058 bytes are within 0.04 dB of their 400K values.
+// Hence 100K samples and a tolerance of 0.1 dB, twice that noise and more.
 TEST(CliRd, SlowMoleculeCurvesAreMonotoneAndPlotted) {
   const std::string dir = test::make_temp_dir();
   const std::string mesh = dir + "/m.ply", out = dir + "/rd";
   ASSERT_EQ(run_command(nmc_cmd("generate molecule -q --resolution 32 -o " + mesh)).exit_code, 0);
   test::CommandResult r = run_command(nmc_cmd("rd " + mesh + " -o " + out +
-                                              " --json --quiet --metric-samples 20000 --flatness 0.001 --peers draco"
+                                              " --json --quiet --metric-samples 100000 --flatness 0.001 --peers draco"
                                               " --base-vertices 23"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   nlohmann::json report = nlohmann::json::parse(r.out, nullptr, /*allow_exceptions=*/false);
@@ -95,7 +101,7 @@ TEST(CliRd, SlowMoleculeCurvesAreMonotoneAndPlotted) {
     // An embedded stream: a longer prefix never decodes to a worse mesh.
     for (std::size_t i = 1; i < curve.size(); ++i) {
       EXPECT_GT(curve[i].bytes, curve[i - 1].bytes);
-      EXPECT_GE(curve[i].psnr_db, curve[i - 1].psnr_db - 0.05)
+      EXPECT_GE(curve[i].psnr_db, curve[i - 1].psnr_db - 0.1)
           << "PSNR drops between " << curve[i - 1].bytes << " and " << curve[i].bytes << " bytes";
     }
   }
