@@ -34,12 +34,17 @@ if [[ ! -d "$meshes" ]]; then
 fi
 out="$root/docs/rd"
 mkdir -p "$out"
+# nmc rd runs from the repository's root with a relative output directory,
+# so that the csv and svg paths of the committed rd.json files do not name
+# the clone the benchmark ran in.
+nmc_abs=$(cd "$(dirname "$nmc")" && pwd)/$(basename "$nmc")
+meshes_abs=$(cd "$meshes" && pwd)
 for name in dinosaur skull venus horse bunny feline; do
-  mesh="$meshes/$name.off"
+  mesh="$meshes_abs/$name.off"
   [[ -f "$mesh" ]] || { echo "bench: $mesh absent, skipped" >&2; continue; }
   echo "== nmc rd $name"
   mkdir -p "$out/$name"
-  "$nmc" rd "$mesh" -o "$out/$name" --peers draco,parametric --json --quiet > "$out/$name/rd.json.tmp"
+  (cd "$root" && "$nmc_abs" rd "$mesh" -o "docs/rd/$name" --peers draco,parametric --json --quiet) > "$out/$name/rd.json.tmp"
   mv "$out/$name/rd.json.tmp" "$out/$name/rd.json"
 done
 
