@@ -48,8 +48,9 @@ enum class BaseChoice : std::uint8_t {
   // 1.3 × sqrt(V) base vertices, measured, where a larger size must win by
   // 0.5 dB (the base's positions are bytes at the lowest rates).
   Coding,
-  // For the remesh alone (nmc remesh): the closest of 0.2 … 1.3, 2.0 and
-  // 3.0 × sqrt(V), measured, whatever the size.
+  // For the remesh alone (nmc remesh): the closest of 0.2 … 1.3, 2.0, 3.0,
+  // 5.0 and 7.0 × sqrt(V), measured, whatever the size, among those with at
+  // most 10 % of their odd vertices non-normal (all of them if none is).
   Remesh,
 };
 

@@ -99,7 +99,15 @@ constexpr double kUnfoldMaxMove = 0.5;
 // 79.50; feline 290 -> 447 82.87 -> 83.83; dinosaur 94 -> 237 -> 355 74.06 ->
 // 74.99 -> 75.14; bunny 93 -> 373 -> 560 81.89 -> 82.29 -> 82.49). The larger
 // bases need fewer levels for the same vertex budget.
-constexpr double kBaseSizeFactors[] = {0.2, 0.33, 0.5, 0.8, 1.3, 2.0, 3.0};
+// 5.0 and 7.0 were added on 2026-12-21 (remesh table, against the
+// seventeenth): flipped faces skull 51 -> 0, horse 47 -> 17, feline 49 -> 2,
+// bunny 16 -> 2, armadillo-43k 4 -> 2, rocker-arm 14 -> 0, with skull 82.17
+// -> 83.37 dB, feline 86.71 -> 87.52; but fertility 11.8 % and max-planck-5k
+// 11.6 % non-normal, hence kChoiceMaxNonNormal.
+constexpr double kBaseSizeFactors[] = {0.2, 0.33, 0.5, 0.8, 1.3, 2.0, 3.0, 5.0, 7.0};
+// The bound on non-normal vertices (as UntangleOptions'), which the
+// base choice keeps when a candidate can.
+constexpr double kChoiceMaxNonNormal = 0.10;
 constexpr std::size_t kCodingBaseSizes = 5;
 constexpr std::size_t kSelectionSamples = 100000;
 // A larger candidate replaces a smaller one only if its remesh is at least
@@ -1193,11 +1201,19 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
     // `factor`: the RMS ratio to the best so far that the candidate must
     // beat (1 between the same size relaxed and not; kLargerBaseFactor for a
     // larger base size).
+    // A candidate with more than kChoiceMaxNonNormal of its odd vertices
+    // non-normal is kept only while no candidate so far is within it.
+    auto normal_enough = [](const RemeshStats& s) {
+      const std::size_t odd = s.vertices - s.base_vertices;
+      return static_cast<double>(s.non_normal) <= kChoiceMaxNonNormal * static_cast<double>(odd);
+    };
     auto judge = [&](std::size_t target, bool relax, Candidate& c, double factor) {
       if (!options.quiet)
         std::fprintf(stderr, "nmc: remesh: base %zu%s: %.2f dB\n", c.result.stats.base_vertices,
                      relax ? "" : " (not relaxed)", c.psnr_db);
-      if (!best || c.rms < factor * best_rms) {
+      const bool enough = normal_enough(c.result.stats);
+      const bool best_enough = best && normal_enough(best->stats);
+      if (!best || (enough && !best_enough) || (enough == best_enough && c.rms < factor * best_rms)) {
         best_rms = c.rms;
         best = std::move(c.result);
         best_target = target;

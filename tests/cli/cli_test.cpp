@@ -261,12 +261,13 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
 }
 
 // --base-choice passes through nmc encode: with "remesh" it codes the base
-// nmc remesh chooses by default (a 512-vertex torus: 67 base vertices, where
-// the coding choice takes 29).
+// nmc remesh chooses by default (a 1,152-vertex torus: 67 base vertices, where
+// the coding choice takes 27; on the default 512-vertex torus both take 29
+// since the remesh choice keeps within 10 % non-normal: its 67 had 14.7 %).
 TEST(Cli, EncodeTakesTheRemeshBaseChoice) {
   const std::string dir = test::make_temp_dir();
   const std::string in = dir + "/t.off";
-  ASSERT_EQ(run_command(nmc_cmd("generate torus -q -o " + in)).exit_code, 0);
+  ASSERT_EQ(run_command(nmc_cmd("generate torus --detail 6 -q -o " + in)).exit_code, 0);
   nlohmann::json remesh = run_json("remesh -q --json --metric-samples 5000 " + in + " -o " + dir + "/t.nrm");
   nlohmann::json encode =
       run_json("encode -q --json --metric-samples 5000 --base-choice remesh " + in + " -o " + dir + "/t.nmc");
@@ -275,7 +276,7 @@ TEST(Cli, EncodeTakesTheRemeshBaseChoice) {
   EXPECT_EQ(remesh["base_choice"], "remesh");
   EXPECT_EQ(encode["remesh"]["base_choice"], "remesh");
   EXPECT_EQ(encode["remesh"]["base_vertices"].get<int>(), remesh["base_vertices"].get<int>());
-  EXPECT_GT(remesh["base_vertices"].get<int>(), 29);  // larger than the coding choice here
+  EXPECT_GT(remesh["base_vertices"].get<int>(), 27);  // larger than the coding choice here
 }
 
 TEST(Cli, InfoOnASemiRegularRemesh) {
