@@ -11,6 +11,7 @@
 #include <functional>
 #include <optional>
 #include <span>
+#include <utility>
 
 #include "remesh/kernel_point.h"
 #include "wavelet/stencil.h"
@@ -302,16 +303,22 @@ class Untangler {
     for (std::uint32_t f : faces) face_mark_[f] = 0;
     return faces;
   }
+  // The sums of per_face(f) over `faces` without the journal's changes and
+  // with them: {before, after}.
+  template <class PerFace>
+  std::pair<double, double> before_after(const std::vector<std::uint32_t>& faces, PerFace per_face) {
+    double after = 0, before = 0;
+    for (std::uint32_t f : faces) after += per_face(f);
+    for (Change& c : journal_) std::swap(pos_[c.v], c.old);
+    for (std::uint32_t f : faces) before += per_face(f);
+    for (Change& c : journal_) std::swap(pos_[c.v], c.old);
+    return {before, after};
+  }
   // Flipped faces after the journal's changes minus before them, over the
   // faces they touch (the others are unchanged).
   int delta() {
-    const std::vector<std::uint32_t> faces = changed_faces();
-    int after = 0, before = 0;
-    for (std::uint32_t f : faces) after += flipped(f);
-    for (Change& c : journal_) std::swap(pos_[c.v], c.old);
-    for (std::uint32_t f : faces) before += flipped(f);
-    for (Change& c : journal_) std::swap(pos_[c.v], c.old);
-    return after - before;
+    const auto [before, after] = before_after(changed_faces(), [&](std::uint32_t f) { return flipped(f) ? 1.0 : 0.0; });
+    return static_cast<int>(after - before);  // counts: exact in double
   }
   // The L2 error of a face: its area times the mean squared distance from
   // the input of its edge midpoints and centroid.
@@ -332,11 +339,7 @@ class Untangler {
   // times the error before plus error_floor_ per face.
   std::optional<double> error_change() {
     const std::vector<std::uint32_t> faces = changed_faces();
-    double after = 0, before = 0;
-    for (std::uint32_t f : faces) after += face_error(f);
-    for (Change& c : journal_) std::swap(pos_[c.v], c.old);
-    for (std::uint32_t f : faces) before += face_error(f);
-    for (Change& c : journal_) std::swap(pos_[c.v], c.old);
+    const auto [before, after] = before_after(faces, [&](std::uint32_t f) { return face_error(f); });
     if (after > kErrorGrowth * before + error_floor_ * static_cast<double>(faces.size())) return std::nullopt;
     return after - before;
   }
