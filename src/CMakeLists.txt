@@ -42,7 +42,7 @@ set(NMC_CODING_ENCODER_SOURCES coding/arith_encoder.cpp coding/codec_encode.cpp 
   coding/container_writer.cpp coding/zerotree_encoder.cpp)
 nmc_add_library(nmc_coding_decoder SOURCES ${NMC_CODING_DECODER_SOURCES} DEPS nmc_wavelet)
 nmc_add_library(nmc_coding_encoder SOURCES ${NMC_CODING_ENCODER_SOURCES} DEPS nmc_coding_decoder nmc_wavelet_forward)
-nmc_add_library(nmc_remesh SOURCES ${NMC_REMESH_SOURCES} DEPS nmc_wavelet nmc_metric PRIVATE_DEPS embree)
+nmc_add_library(nmc_remesh SOURCES ${NMC_REMESH_SOURCES} DEPS nmc_wavelet nmc_metric PRIVATE_DEPS embree Eigen3::Eigen)
 
 add_library(nmc INTERFACE)
 add_library(nmc::nmc ALIAS nmc)

@@ -29,7 +29,9 @@
 // vertices of faces still turned over move along the input to their ring's
 // centroid where that turns fewer over (they become non-normal, within a
 // budget of 10 % of the odd vertices); their normal descendants follow onto
-// their new lines and stay normal.
+// their new lines and stay normal. Last, the regions around faces still
+// turned over are drawn again inside their outer ring in a flattened patch
+// of the input (Tutte's embedding), their vertices non-normal.
 #pragma once
 
 #include <cstddef>
@@ -50,7 +52,10 @@ enum class BaseChoice : std::uint8_t {
   Coding,
   // For the remesh alone (nmc remesh): the closest of 0.2 … 1.3, 2.0, 3.0,
   // 5.0 and 7.0 × sqrt(V), measured, whatever the size, among those with at
-  // most 10 % of their odd vertices non-normal (all of them if none is).
+  // most 10 % of their odd vertices non-normal (all of them if none is);
+  // then, if the closest one keeps flipped faces after the fit and the
+  // untangling, the next two closest within 1 dB of it are finished too,
+  // until one has none, and the one with the fewest (then the closest) wins.
   Remesh,
 };
 

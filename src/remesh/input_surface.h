@@ -47,6 +47,7 @@ class InputSurface {
   // The input triangle a hint names (after a query), or kNoTriangle.
   static constexpr std::uint32_t kNoTriangle = detail::NearestTriangleQuery::kNoTriangle;
   std::uint32_t triangle(std::uint32_t hint) const { return query_->mesh_triangle(hint); }
+  const TriangleMesh& mesh() const { return *mesh_; }
 
  private:
   InputSurface() = default;

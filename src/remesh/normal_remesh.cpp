@@ -109,6 +109,12 @@ constexpr double kBaseSizeFactors[] = {0.2, 0.33, 0.5, 0.8, 1.3, 2.0, 3.0, 5.0, 
 // base choice keeps when a candidate can.
 constexpr double kChoiceMaxNonNormal = 0.10;
 constexpr std::size_t kCodingBaseSizes = 5;
+// The remesh choice's second criterion: of the kFlipChoiceCandidates closest
+// candidates, those within kFlipChoiceRms (RMS ratio: 1 dB) of the closest are
+// finished one by one until one has no flipped face, and the one with the
+// fewest is kept.
+constexpr std::size_t kFlipChoiceCandidates = 3;
+constexpr double kFlipChoiceRms = 1.1220184543019633;
 constexpr std::size_t kSelectionSamples = 100000;
 // A larger candidate replaces a smaller one only if its remesh is at least
 // 0.5 dB closer to the input (RMS ratio 10^(-0.5/20)): the base's positions
@@ -1184,6 +1190,7 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
     struct Candidate {
       RemeshResult result;
       double rms = 0, psnr_db = 0;
+      std::size_t target = 0;
     };
     auto evaluate = [&](std::size_t target, bool relax, bool quiet) -> Result<Candidate> {
       RemeshOptions own = options;
@@ -1193,30 +1200,37 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
       metric.samples = kSelectionSamples;
       NMC_ASSIGN_OR_RETURN(ErrorReport error,
                            measure_error(input, remeshed.surface->mesh.extract(remeshed.surface->positions), metric));
-      return Candidate{std::move(remeshed), error.rms, error.psnr_db()};
+      return Candidate{std::move(remeshed), error.rms, error.psnr_db(), target};
     };
-    std::optional<RemeshResult> best;
-    double best_rms = std::numeric_limits<double>::infinity();
-    std::size_t best_target = 0;
-    // `factor`: the RMS ratio to the best so far that the candidate must
-    // beat (1 between the same size relaxed and not; kLargerBaseFactor for a
-    // larger base size).
+    const bool remesh_choice = options.base_choice == BaseChoice::Remesh;
+    // The candidates kept, best first: one for coding; for the remesh
+    // choice the kFlipChoiceCandidates best, which are then finished (fit,
+    // untangling) until one has no flipped face (see below).
+    const std::size_t pool_size = remesh_choice ? kFlipChoiceCandidates : 1;
+    std::vector<Candidate> pool;
     // A candidate with more than kChoiceMaxNonNormal of its odd vertices
     // non-normal is kept only while no candidate so far is within it.
     auto normal_enough = [](const RemeshStats& s) {
       const std::size_t odd = s.vertices - s.base_vertices;
       return static_cast<double>(s.non_normal) <= kChoiceMaxNonNormal * static_cast<double>(odd);
     };
-    auto judge = [&](std::size_t target, bool relax, Candidate& c, double factor) {
+    // `factor`: the RMS ratio to a kept candidate that c must beat to rank
+    // before it (1 between the same size relaxed and not; kLargerBaseFactor
+    // for a larger base size when coding; 1 always for the remesh choice,
+    // where the order is then by normal-enough, RMS, and the order judged).
+    auto judge = [&](bool relax, Candidate& c, double factor) {
       if (!options.quiet)
         std::fprintf(stderr, "nmc: remesh: base %zu%s: %.2f dB\n", c.result.stats.base_vertices,
                      relax ? "" : " (not relaxed)", c.psnr_db);
       const bool enough = normal_enough(c.result.stats);
-      const bool best_enough = best && normal_enough(best->stats);
-      if (!best || (enough && !best_enough) || (enough == best_enough && c.rms < factor * best_rms)) {
-        best_rms = c.rms;
-        best = std::move(c.result);
-        best_target = target;
+      std::size_t i = 0;
+      for (; i < pool.size(); ++i) {
+        const bool kept_enough = normal_enough(pool[i].result.stats);
+        if ((enough && !kept_enough) || (enough == kept_enough && c.rms < factor * pool[i].rms)) break;
+      }
+      if (i < pool_size) {
+        pool.insert(pool.begin() + static_cast<std::ptrdiff_t>(i), std::move(c));
+        if (pool.size() > pool_size) pool.pop_back();
       }
     };
     // A relaxed candidate and, beside it, the same size unrelaxed (used only
@@ -1227,10 +1241,11 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
       Result<Candidate> relaxed = evaluate(target, true, options.quiet);
       Result<Candidate> unrelaxed = plain.get();
       if (!relaxed.ok()) return relaxed.status();
-      judge(target, true, *relaxed, 1.0);
-      if (!best->stats.base_relaxed) return ok_status();  // no move: the same remesh
+      const bool moved = relaxed->result.stats.base_relaxed;
+      judge(true, *relaxed, 1.0);
+      if (!moved) return ok_status();  // no move: the same remesh
       if (!unrelaxed.ok()) return unrelaxed.status();
-      judge(target, false, *unrelaxed, 1.0);
+      judge(false, *unrelaxed, 1.0);
       return ok_status();
     };
     if (options.base_vertices != 0) {
@@ -1241,10 +1256,9 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
       // candidate reached would give the same remesh again (the simplifier
       // is deterministic), so it is skipped (the speculative one discarded).
       std::vector<std::size_t> targets;
-      const bool for_coding = options.base_choice == BaseChoice::Coding;
       const std::span<const double> factors =
-          std::span<const double>(kBaseSizeFactors).first(for_coding ? kCodingBaseSizes : std::size(kBaseSizeFactors));
-      const double larger_factor = for_coding ? kLargerBaseFactor : 1.0;
+          std::span<const double>(kBaseSizeFactors).first(remesh_choice ? std::size(kBaseSizeFactors) : kCodingBaseSizes);
+      const double larger_factor = remesh_choice ? 1.0 : kLargerBaseFactor;
       for (double factor : factors) {
         const auto target = std::max<std::size_t>(4, static_cast<std::size_t>(factor * root));
         if (targets.empty() || target > targets.back()) targets.push_back(target);
@@ -1261,76 +1275,106 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
             return c.status();
           }
           reached = c->result.stats.base_vertices;
-          judge(targets[i], true, *c, larger_factor);
+          judge(true, *c, larger_factor);
         }
         if (!next.valid()) continue;
         Result<Candidate> c = next.get();
         if (targets[i + 1] <= reached) continue;
         if (!c.ok()) return c.status();
         reached = c->result.stats.base_vertices;
-        judge(targets[i + 1], true, *c, larger_factor);
+        judge(true, *c, larger_factor);
       }
-      if (best->stats.base_relaxed) {
-        Result<Candidate> c = evaluate(best_target, false, options.quiet);
+      // The best size unrelaxed, if its relaxation moved a vertex.
+      if (pool.front().result.stats.base_relaxed) {
+        Result<Candidate> c = evaluate(pool.front().target, false, options.quiet);
         if (!c.ok()) return c.status();
-        judge(best_target, false, *c, 1.0);
+        judge(false, *c, 1.0);
       }
     }
-    // The stage's wall time, every candidate included.
-    best->stats.seconds_refine = elapsed(start) - best->stats.seconds_simplify;
+    const double seconds_choice = elapsed(start);
     // One query on the input for the fit and the flipped-face count.
     NMC_ASSIGN_OR_RETURN(InputSurface surface, InputSurface::build(clean.mesh, 2));
-    // A parametric remesh (pierce off) keeps every vertex at its parametric
-    // midpoint on the surface, as the MAPS remeshes it stands for.
-    if (options.fit && options.pierce) {
-      const auto fit_start = std::chrono::steady_clock::now();
-      if (!options.quiet) std::fprintf(stderr, "nmc: remesh: fit\n");
-      // After the choice of base: the candidates are compared as pierced and
-      // only the kept one is fitted (0.6 s on the bunny; fitting every
-      // candidate could change the choice, not measured).
-      std::vector<Vec3d> pierced = best->surface->positions;
-      const NormalFitStats fit = fit_normal_offsets(surface, best->surface->mesh, best->surface->positions);
-      // Kept only if it measures closer (with the selection's samples, as
-      // the pierced remesh was): ogre, whose 44 components and 12 % of
-      // non-normal vertices give the residuals other sheets, measured 76.72
-      // -> 73.02 dB fitted; every other shared mesh gains 2-4 dB. A fitted
-      // remesh that cannot be measured leaves the pierced one too.
-      MetricOptions metric;
-      metric.samples = kSelectionSamples;
-      Result<ErrorReport> fitted = measure_error(
-          input, best->surface->mesh.extract(std::span<const Vec3d>(best->surface->positions)), metric);
-      if (fitted.ok() && fitted->rms < best_rms) {
-        best->stats.fit_vertices = fit.moved_vertices;
-        best->stats.fit_rms_offset = fit.rms_offset;
-        best->stats.fit_max_offset = fit.max_offset;
-      } else {
-        best->surface->positions = std::move(pierced);
-        if (!options.quiet) {
-          const std::string why =
-              fitted.ok() ? std::to_string(fitted->psnr_db()) + " dB" : fitted.status().message();
-          std::fprintf(stderr, "nmc: remesh: fit not kept (%s)\n", why.c_str());
+    // Fit, untangling and flipped-face count of one candidate; returns its
+    // RMS distance from the input (the fitted one's if the fit is kept).
+    auto finish = [&](Candidate& c) -> double {
+      RemeshResult& r = c.result;
+      double rms = c.rms;
+      // A parametric remesh (pierce off) keeps every vertex at its parametric
+      // midpoint on the surface, as the MAPS remeshes it stands for.
+      if (options.fit && options.pierce) {
+        const auto fit_start = std::chrono::steady_clock::now();
+        if (!options.quiet) std::fprintf(stderr, "nmc: remesh: base %zu: fit\n", r.stats.base_vertices);
+        // After the choice of base: the candidates are compared as pierced
+        // and only the kept ones are fitted (0.6 s on the bunny).
+        std::vector<Vec3d> pierced = r.surface->positions;
+        const NormalFitStats fit = fit_normal_offsets(surface, r.surface->mesh, r.surface->positions);
+        // Kept only if it measures closer (with the selection's samples, as
+        // the pierced remesh was): ogre, whose 44 components and 12 % of
+        // non-normal vertices give the residuals other sheets, measured 76.72
+        // -> 73.02 dB fitted; every other shared mesh gains 2-4 dB. A fitted
+        // remesh that cannot be measured leaves the pierced one too.
+        MetricOptions metric;
+        metric.samples = kSelectionSamples;
+        Result<ErrorReport> fitted =
+            measure_error(input, r.surface->mesh.extract(std::span<const Vec3d>(r.surface->positions)), metric);
+        if (fitted.ok() && fitted->rms < c.rms) {
+          r.stats.fit_vertices = fit.moved_vertices;
+          r.stats.fit_rms_offset = fit.rms_offset;
+          r.stats.fit_max_offset = fit.max_offset;
+          rms = fitted->rms;
+        } else {
+          r.surface->positions = std::move(pierced);
+          if (!options.quiet) {
+            const std::string why =
+                fitted.ok() ? std::to_string(fitted->psnr_db()) + " dB" : fitted.status().message();
+            std::fprintf(stderr, "nmc: remesh: fit not kept (%s)\n", why.c_str());
+          }
         }
+        r.stats.seconds_fit = elapsed(fit_start);
       }
-      best->stats.seconds_fit = elapsed(fit_start);
+      // Not the parametric remesh: it stands for the MAPS remeshes, every
+      // vertex at its parametric midpoint (and all of them non-normal, the
+      // budget would leave only the base to move, without followers: the
+      // dinosaur's parametric curve lost 1.5 dB at 4 bpv when it ran).
+      if (options.untangle && options.pierce) {
+        const auto untangle_start = std::chrono::steady_clock::now();
+        if (!options.quiet) std::fprintf(stderr, "nmc: remesh: base %zu: untangle\n", r.stats.base_vertices);
+        UntangleOptions untangle;
+        untangle.on_surface = r.stats.fit_vertices == 0;  // not fitted: every vertex on the input
+        const UntangleStats untangled =
+            untangle_flipped_faces(surface, r.surface->mesh, r.surface->positions, r.non_normal, untangle);
+        r.stats.untangled_vertices = untangled.moved_vertices;
+        r.stats.non_normal += untangled.non_normal_added;
+        r.stats.seconds_untangle = elapsed(untangle_start);
+      }
+      r.stats.flipped_faces =
+          count_flipped_faces(surface, r.surface->mesh.extract(std::span<const Vec3d>(r.surface->positions)));
+      if (!options.quiet && pool.size() > 1)
+        std::fprintf(stderr, "nmc: remesh: base %zu: %zu flipped faces\n", r.stats.base_vertices, r.stats.flipped_faces);
+      return rms;
+    };
+    // The remesh choice finishes the kept candidates in order until one has
+    // no flipped face, among those within kFlipChoiceRms of the first and
+    // as normal-enough as it, and keeps the one with the fewest (then the
+    // closest, fitted).
+    std::size_t chosen = 0;
+    double chosen_rms = finish(pool.front());
+    for (std::size_t i = 1; i < pool.size() && pool[chosen].result.stats.flipped_faces > 0; ++i) {
+      if (pool[i].rms > kFlipChoiceRms * pool.front().rms ||
+          normal_enough(pool[i].result.stats) != normal_enough(pool.front().result.stats))
+        break;
+      const double rms = finish(pool[i]);
+      const std::size_t flips = pool[i].result.stats.flipped_faces, best_flips = pool[chosen].result.stats.flipped_faces;
+      if (flips < best_flips || (flips == best_flips && rms < chosen_rms)) {
+        chosen = i;
+        chosen_rms = rms;
+      }
     }
-    // Not the parametric remesh: it stands for the MAPS remeshes, every
-    // vertex at its parametric midpoint (and all of them non-normal, the
-    // budget would leave only the base to move, without followers: the
-    // dinosaur's parametric curve lost 1.5 dB at 4 bpv when it ran).
-    if (options.untangle && options.pierce) {
-      const auto untangle_start = std::chrono::steady_clock::now();
-      if (!options.quiet) std::fprintf(stderr, "nmc: remesh: untangle\n");
-      UntangleOptions untangle;
-      untangle.on_surface = best->stats.fit_vertices == 0;  // not fitted: every vertex on the input
-      const UntangleStats untangled =
-          untangle_flipped_faces(surface, best->surface->mesh, best->surface->positions, best->non_normal, untangle);
-      best->stats.untangled_vertices = untangled.moved_vertices;
-      best->stats.non_normal += untangled.non_normal_added;
-      best->stats.seconds_untangle = elapsed(untangle_start);
-    }
-    best->stats.flipped_faces =
-        count_flipped_faces(surface, best->surface->mesh.extract(std::span<const Vec3d>(best->surface->positions)));
-    return std::move(*best);
+    RemeshResult& best = pool[chosen].result;
+    // The stage's wall time, every candidate included (their fits and
+    // untanglings too).
+    best.stats.seconds_refine = seconds_choice - best.stats.seconds_simplify;
+    return std::move(best);
   } catch (const std::bad_alloc&) {
     return resource_limit("remesh: out of memory");
   }

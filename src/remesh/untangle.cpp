@@ -7,13 +7,16 @@
 #include "remesh/untangle.h"
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <span>
 #include <utility>
 
 #include "remesh/kernel_point.h"
+#include "remesh/patch_flatten.h"
 #include "wavelet/stencil.h"
 
 namespace nmc {
@@ -65,6 +68,21 @@ constexpr int kSmoothIterations = 10;
 // bound, these points lost fandisk 5.7 dB (with it: 78.70 dB, 34 faces).
 constexpr double kErrorGrowth = 4.0;
 constexpr double kErrorFloor = 1e-5;
+// Region re-embedding (untangle.h, 4): regions of 1 to kReembedRings rings
+// around the flipped face are tried; the input patch is the triangles
+// nearest the region's vertices grown by kReembedLayers layers (at most
+// kReembedMaxTriangles); up to kPlaneSweeps max-min-area sweeps in the
+// plane where Tutte's map folds. Measured (2026-12-21, horse at 1,100 base
+// vertices, 17 flipped faces before): rings up to 3 / 7 / 10: 16 / 8 / 8
+// with the descendants following, 12 / - / 2 with them left where they are
+// (then non-normal), 90.76 -> 90.36 dB; 6 layers instead of 2: the same
+// folds; a region with its holes filled: 2, 90.11 dB; the input patch
+// flattened with uniform weights: more folds in the plane (the region's ring
+// in it was pinched). Nefertiti without the plane sweeps: 20 faces, not 1.
+constexpr int kReembedRings = 10;
+constexpr int kReembedLayers = 2;
+constexpr std::size_t kReembedMaxTriangles = 20000;
+constexpr int kPlaneSweeps = 30;
 
 // Compressed adjacency: the items of key k are items[offsets[k] .. offsets[k+1]).
 struct Adjacency {
@@ -157,6 +175,10 @@ class Untangler {
     // input along their mean normal: skull 61 -> 60; the patches are not
     // flat, and their projected rings not convex, so the Tutte map folds.
     for (int round = 0; round < kSingleRounds && single_moves(true) > 0; ++round) {
+    }
+    // Region re-embeddings last (untangle.h, 4): measured (2026-12-21)
+    // horse at 1,100 base vertices 17 -> 2, nefertiti 34 -> 1, feline 2 -> 0.
+    for (int round = 0; round < kSingleRounds && reembed_regions() > 0; ++round) {
     }
     stats.flipped_after = count_all();
     stats.non_normal_added = non_normal_count_ - initial_non_normal_;
@@ -470,6 +492,197 @@ class Untangler {
     return moves;
   }
 
+  // One pass of region re-embeddings over the faces still flipped (untangle.h,
+  // 4); returns the regions moved. Of a face's regions (1 to kReembedRings
+  // rings), the one that turns the fewest faces over (fewer than before),
+  // then adds the least error within its bound, is kept.
+  std::size_t reembed_regions() {
+    if (input_neighbours_.empty()) input_neighbours_ = triangle_neighbours(input_.mesh());
+    std::size_t moves = 0;
+    std::vector<std::uint32_t> members, best_members;
+    std::vector<Vec3d> points, best_points;
+    for (std::uint32_t f = 0; f < triangles_.size(); ++f) {
+      if (!flipped(f)) continue;
+      int best = 0;
+      double best_error = 0;
+      best_members.clear();
+      for (int rings = 1; rings <= kReembedRings; ++rings) {
+        if (!reembed(f, rings, members, points)) continue;
+        for (std::size_t i = 0; i < members.size(); ++i) set(members[i], points[i]);
+        const int d = delta();
+        if (d < 0 && d <= best)
+          if (const std::optional<double> e = error_change(); e && (d < best || *e < best_error)) {
+            best = d;
+            best_error = *e;
+            best_members = members;
+            best_points = points;
+          }
+        revert();
+      }
+      if (best_members.empty()) continue;
+      for (std::size_t i = 0; i < best_members.size(); ++i) set(best_members[i], best_points[i]);
+      for (std::uint32_t w : stranded(best_members)) {
+        non_normal_[w] = 1;
+        ++non_normal_count_;
+      }
+      commit(best_members);
+      ++moves;
+    }
+    return moves;
+  }
+
+  // The normal readers of `members` (sorted) that are not members. A
+  // re-embedded region moves its members alone: its readers outside keep
+  // their positions and leave their lines (had they followed, the coarse
+  // members' descendants, far outside the region, turned more faces over
+  // than the region mended).
+  std::vector<std::uint32_t> stranded(const std::vector<std::uint32_t>& members) const {
+    std::vector<std::uint32_t> out;
+    for (std::uint32_t v : members)
+      for (std::uint32_t w : readers_.of(v))
+        if (!non_normal_[w] && !std::binary_search(members.begin(), members.end(), w)) out.push_back(w);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
+  // The re-embedding of the region around face f: its corners grown by
+  // `rings` rings (all movable, and within the budget with their stranded
+  // readers) are the members; they move to Tutte's embedding of the region
+  // (the faces around them) inside its fixed outer ring, drawn in a flattened
+  // disk of the input under it (patch_flatten.h), mended by max-min-area
+  // sweeps in the plane where that folds, and taken back onto the input.
+  // False if the region is no disk whose outer ring is all fixed, its input
+  // patch no disk, or the embedding still folds; else `members` (id order)
+  // and their new points.
+  bool reembed(std::uint32_t f, int rings, std::vector<std::uint32_t>& members, std::vector<Vec3d>& points) {
+    members.assign(triangles_[f].begin(), triangles_[f].end());
+    std::sort(members.begin(), members.end());
+    for (int r = 0; r < rings; ++r) {
+      const std::size_t end = members.size();
+      for (std::size_t i = 0; i < end; ++i)
+        for_each_ring_corner(members[i], [&](std::uint32_t u) { members.push_back(u); });
+      std::sort(members.begin(), members.end());
+      members.erase(std::unique(members.begin(), members.end()), members.end());
+    }
+    std::size_t extra = 0;
+    for (std::uint32_t v : members) {
+      if (!movable(v) || !within_budget(v, extra)) return false;
+      if (v >= mesh_.num_base_vertices() && !non_normal_[v]) ++extra;
+    }
+    if (non_normal_count_ + extra + stranded(members).size() >= budget_) return false;
+    // The region: every face around a member; its vertices, members first
+    // (local index i < members.size() is members[i]), then the others sorted.
+    std::vector<std::uint32_t> faces;
+    for (std::uint32_t v : members)
+      for (std::uint32_t g : faces_of_.of(v)) faces.push_back(g);
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    const auto m = static_cast<std::ptrdiff_t>(members.size());
+    std::vector<std::uint32_t> vertices = members;
+    for (std::uint32_t g : faces)
+      for (std::uint32_t u : triangles_[g])
+        if (!std::binary_search(members.begin(), members.end(), u)) vertices.push_back(u);
+    std::sort(vertices.begin() + m, vertices.end());
+    vertices.erase(std::unique(vertices.begin() + m, vertices.end()), vertices.end());
+    auto local = [&](std::uint32_t u) {
+      const auto in_members = std::lower_bound(members.begin(), members.end(), u);
+      if (in_members != members.end() && *in_members == u)
+        return static_cast<std::uint32_t>(in_members - members.begin());
+      return static_cast<std::uint32_t>(std::lower_bound(vertices.begin() + m, vertices.end(), u) - vertices.begin());
+    };
+    std::vector<Triangle> region;
+    region.reserve(faces.size());
+    for (std::uint32_t g : faces) region.push_back({local(triangles_[g][0]), local(triangles_[g][1]), local(triangles_[g][2])});
+    // A disk (V - E + F = 1) whose boundary edges (one face) pass exactly
+    // through the non-members, each on two of them (no pinch).
+    {
+      std::vector<std::uint64_t> edges;
+      for (const Triangle& t : region)
+        for (int k = 0; k < 3; ++k) {
+          const std::uint32_t a = t[k], b = t[(k + 1) % 3];
+          edges.push_back((static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b));
+        }
+      std::sort(edges.begin(), edges.end());
+      std::vector<int> boundary_edges(vertices.size(), 0);
+      std::size_t distinct = 0;
+      for (std::size_t i = 0; i < edges.size();) {
+        std::size_t j = i;
+        while (j < edges.size() && edges[j] == edges[i]) ++j;
+        ++distinct;
+        if (j - i == 1) {
+          ++boundary_edges[edges[i] >> 32];
+          ++boundary_edges[edges[i] & 0xffffffffu];
+        }
+        i = j;
+      }
+      const auto chi = static_cast<long long>(vertices.size()) - static_cast<long long>(distinct) +
+                       static_cast<long long>(region.size());
+      if (chi != 1) return false;
+      for (std::size_t i = 0; i < vertices.size(); ++i)
+        if (boundary_edges[i] != (i < members.size() ? 0 : 2)) return false;
+    }
+    // The input under the region: the triangles nearest its vertices, grown.
+    std::vector<std::uint32_t> nearest(vertices.size());
+    std::vector<Vec3d> foot(vertices.size());
+    for (std::size_t i = 0; i < vertices.size(); ++i) {
+      std::uint32_t hint = kNoIndex;
+      foot[i] = input_.closest_point(pos_[vertices[i]], hint);
+      nearest[i] = input_.triangle(hint);
+      if (nearest[i] == InputSurface::kNoTriangle) return false;
+    }
+    const std::optional<InputPatch> patch =
+        InputPatch::grow(input_.mesh(), input_neighbours_, nearest, kReembedLayers, kReembedMaxTriangles);
+    if (!patch) return false;
+    std::vector<std::optional<PlanePoint>> fixed(vertices.size());
+    for (std::size_t i = members.size(); i < vertices.size(); ++i)
+      if (!(fixed[i] = patch->to_plane(nearest[i], foot[i]))) return false;
+    std::optional<std::vector<PlanePoint>> plane = tutte_embedding(vertices.size(), region, fixed);
+    if (!plane) return false;
+    std::vector<PlanePoint>& uv = *plane;
+    auto folded = [&] {
+      for (const Triangle& t : region)
+        if (!(orient2(uv[t[0]], uv[t[1]], uv[t[2]]) > 0)) return true;
+      return false;
+    };
+    // Where the fixed ring is not convex Tutte's map may fold: each member
+    // to its max-min-area point in the plane (kernel_point.h; exact there),
+    // if that raises the smallest area of its faces.
+    if (folded()) {
+      std::vector<std::vector<std::uint32_t>> around(members.size());
+      for (std::uint32_t g = 0; g < region.size(); ++g)
+        for (std::uint32_t u : region[g])
+          if (u < members.size()) around[u].push_back(g);
+      const Vec3d up{0, 0, 1};
+      auto lift = [](PlanePoint q) { return Vec3d{q.u, q.v, 0}; };
+      std::vector<KernelFace> ring;
+      for (int sweep = 0; sweep < kPlaneSweeps && folded(); ++sweep)
+        for (std::uint32_t i = 0; i < members.size(); ++i) {
+          ring.clear();
+          double smallest = std::numeric_limits<double>::infinity();
+          for (std::uint32_t g : around[i]) {
+            const Triangle& t = region[g];
+            int k = 0;
+            while (t[k] != i) ++k;
+            const PlanePoint a = uv[t[(k + 1) % 3]], b = uv[t[(k + 2) % 3]];
+            ring.push_back({lift(a), lift(b), up});
+            smallest = std::min(smallest, 0.5 * orient2(uv[i], a, b));
+          }
+          double area = 0;
+          if (const std::optional<Vec3d> q = max_min_area_point(lift(uv[i]), up, ring, &area); q && area > smallest)
+            uv[i] = {q->x, q->y};
+        }
+      if (folded()) return false;
+    }
+    points.resize(members.size());
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      const std::optional<Vec3d> p = patch->to_surface(uv[i]);
+      if (!p) return false;
+      points[i] = *p;
+    }
+    return true;
+  }
+
   // One pass of cluster smoothing; false when no face is flipped.
   bool smooth_clusters() {
     const std::size_t n = mesh_.num_vertices();
@@ -575,6 +788,7 @@ class Untangler {
   bool follow_failed_ = false;  // a descendant could not follow (on_surface_) since the last revert or commit
   double error_floor_ = 0;       // per face, see error_change()
   std::vector<KernelFace> kernel_faces_;  // kernel_point()'s scratch
+  std::vector<std::array<std::uint32_t, 3>> input_neighbours_;  // of the input's triangles, built on first use
 };
 
 }  // namespace

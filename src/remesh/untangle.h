@@ -27,6 +27,18 @@
 //    the input's normal at each face's centroid (as the flipped-face test
 //    does); each point on the input and, with the fit, as it is. Up to
 //    kSingleRounds passes, as in 1.
+// 4. Region re-embeddings. For each face still flipped, the regions of 1 to
+//    10 rings around it (their vertices all movable; the faces around them
+//    a disk with the next ring as its boundary) are drawn again: the input
+//    triangles nearest the region's vertices, grown by two layers, are
+//    flattened onto a disk (patch_flatten.h: mean value weights, boundary on
+//    the circle); the region's outer ring is fixed where its vertices fall
+//    there, the inner vertices go to Tutte's (uniform) embedding inside it,
+//    mended by max-min-area moves in the plane where the ring is not convex
+//    enough, and are taken back onto the input through the flattening. The
+//    inner vertices become non-normal, and so do their readers outside the
+//    region, which keep their positions (no followers here). Up to
+//    kSingleRounds passes.
 // Every move is kept only if it turns fewer faces over and keeps the L2
 // error of the faces it changes within a bound (kErrorGrowth in
 // untangle.cpp); of a vertex's candidates, the one with the fewest faces

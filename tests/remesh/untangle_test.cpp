@@ -178,6 +178,62 @@ TEST(Untangle, NothingFlippedNothingMoves) {
   EXPECT_EQ(h.positions, before);
 }
 
+// A pierced unit sphere (5 levels) whose four-ring region around a level-2
+// vertex is given a half turn about that vertex's normal (then put back on
+// the sphere): the faces inside keep their orientation, but the two rings
+// of faces joining the region to the rest are twisted through each other,
+// which moving vertices one at a time does not mend. Every vertex whose
+// detail gained a tangential part is flagged non-normal. The untangling
+// leaves no face turned over (measured: 24 -> 0, and 19 left without its
+// region re-embedding, untangle.h 4), brings the surface back close to the
+// sphere (68.53 -> 96.12 dB), and every vertex still flagged normal keeps a
+// detail without tangential parts.
+TEST(Untangle, UndoesAHalfTurnedRegion) {
+  SphereHierarchy h = pierced_sphere(5, 1.0);
+  const SemiRegularMesh& mesh = h.mesh;
+  const auto centre = static_cast<std::uint32_t>(level_vertex_offsets(mesh)[1]);
+  const TriangleMesh finest = mesh.extract(h.positions);
+  std::vector<char> in_region(mesh.num_vertices(), 0);
+  in_region[centre] = 1;
+  for (int ring = 0; ring < 4; ++ring) {
+    std::vector<char> grown = in_region;
+    for (const Triangle& t : finest.triangles)
+      if (in_region[t[0]] || in_region[t[1]] || in_region[t[2]])
+        for (std::uint32_t u : t) grown[u] = 1;
+    in_region = grown;
+  }
+  const Vec3d c = h.positions[centre];
+  const Vec3d axis = cross(c, std::abs(c.x) < 0.9 ? Vec3d{1, 0, 0} : Vec3d{0, 1, 0});
+  const Vec3d t1 = axis / norm(axis), t2 = cross(c / norm(c), t1);  // tangents at c
+  for (std::uint32_t v = 0; v < mesh.num_vertices(); ++v)
+    if (in_region[v]) {
+      const Vec3d d = h.positions[v] - c;
+      const Vec3d p = h.positions[v] - 2.0 * dot(d, t1) * t1 - 2.0 * dot(d, t2) * t2;
+      h.positions[v] = p / norm(p);
+    }
+  std::vector<char> non_normal(mesh.num_vertices(), 0);
+  const WaveletCoefficients coefficients = forward_transform(mesh, h.positions, WaveletTransform::Butterfly).value();
+  for (std::size_t v = mesh.num_base_vertices(); v < mesh.num_vertices(); ++v) {
+    const Vec3d& d = coefficients.details[v - mesh.num_base_vertices()];
+    non_normal[v] = std::hypot(d.y, d.z) > 1e-12;
+  }
+  const TriangleMesh input = make_icosphere(5);
+  Result<InputSurface> surface = InputSurface::build(input, 2);
+  ASSERT_TRUE(surface.ok());
+  const std::size_t before = count_flipped(*surface, mesh, h.positions);
+  ASSERT_GE(before, 20u);  // the test means something
+  MetricOptions metric;
+  metric.samples = 100000;
+  const double psnr_before = measure_error(input, mesh.extract(h.positions), metric).value().psnr_db();
+  const UntangleStats stats = untangle_flipped_faces(*surface, mesh, h.positions, non_normal);
+  EXPECT_EQ(stats.flipped_before, before);
+  EXPECT_EQ(stats.flipped_after, 0u);
+  EXPECT_EQ(count_flipped(*surface, mesh, h.positions), 0u);
+  EXPECT_LE(max_tangential_of_normal(mesh, h.positions, non_normal), 1e-12);
+  const double psnr_after = measure_error(input, mesh.extract(h.positions), metric).value().psnr_db();
+  EXPECT_GT(psnr_after, psnr_before + 10.0) << psnr_before << " -> " << psnr_after;
+}
+
 // The same input gives the same positions.
 TEST(Untangle, IsDeterministic) {
   Folded a = folded_sphere(), b = folded_sphere();

@@ -1,0 +1,298 @@
+// See patch_flatten.h.
+#include "remesh/patch_flatten.h"
+
+#include <Eigen/SparseLU>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <unordered_map>
+#include <unordered_set>
+#include <utility>
+
+namespace nmc {
+namespace {
+
+std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
+  return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+}
+
+// Barycentric coordinates of p (projected on the triangle's plane) in abc,
+// clamped to the triangle; nullopt if abc has no area.
+std::optional<std::array<double, 3>> barycentric(Vec3d a, Vec3d b, Vec3d c, Vec3d p) {
+  const Vec3d n = cross(b - a, c - a);
+  const double n2 = dot(n, n);
+  if (!(n2 > 0)) return std::nullopt;
+  std::array<double, 3> w = {dot(n, cross(c - b, p - b)) / n2, dot(n, cross(a - c, p - c)) / n2, 0.0};
+  w[2] = 1.0 - w[0] - w[1];
+  double sum = 0;
+  for (double& x : w) sum += (x = std::clamp(x, 0.0, 1.0));
+  for (double& x : w) x /= sum;
+  return w;
+}
+
+}  // namespace
+
+std::vector<std::array<std::uint32_t, 3>> triangle_neighbours(const TriangleMesh& mesh) {
+  std::vector<std::array<std::uint32_t, 3>> across(mesh.triangles.size(), {kNoIndex, kNoIndex, kNoIndex});
+  // Each undirected edge: its first (triangle, corner), its second
+  // triangle, and how many faces it has.
+  struct Seen {
+    std::uint32_t t, k, second_t, second_k, count;
+  };
+  std::unordered_map<std::uint64_t, Seen> edges;
+  edges.reserve(mesh.triangles.size() * 2);
+  for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t)
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      const Triangle& tri = mesh.triangles[t];
+      auto [it, inserted] = edges.try_emplace(edge_key(tri[k], tri[(k + 1) % 3]), Seen{t, k, kNoIndex, 0, 1});
+      if (inserted) continue;
+      if (++it->second.count == 2) {
+        it->second.second_t = t;
+        it->second.second_k = k;
+      }
+    }
+  for (const auto& [key, e] : edges)
+    if (e.count == 2) {
+      across[e.t][e.k] = e.second_t;
+      across[e.second_t][e.second_k] = e.t;
+    }
+  return across;
+}
+
+PlanePoint InputPatch::plane_of(std::uint32_t input_vertex) const {
+  const auto it = std::lower_bound(vertices_.begin(), vertices_.end(), input_vertex);
+  return plane_[static_cast<std::size_t>(it - vertices_.begin())];
+}
+
+std::optional<InputPatch> InputPatch::grow(const TriangleMesh& input,
+                                           const std::vector<std::array<std::uint32_t, 3>>& neighbours,
+                                           std::span<const std::uint32_t> seeds, int layers, std::size_t max_triangles) {
+  std::unordered_set<std::uint32_t> in;
+  std::vector<std::uint32_t> tris;
+  auto add = [&](std::uint32_t t) {
+    if (t != kNoIndex && in.insert(t).second) tris.push_back(t);
+  };
+  for (std::uint32_t t : seeds) add(t);
+  if (tris.empty()) return std::nullopt;
+  for (int layer = 0; layer < layers; ++layer) {
+    const std::size_t end = tris.size();
+    for (std::size_t i = 0; i < end; ++i)
+      for (std::uint32_t n : neighbours[tris[i]]) add(n);
+    if (tris.size() > max_triangles) return std::nullopt;
+  }
+  // Boundary loops: each boundary edge a -> b (as its triangle runs) is the
+  // next of the loop at a. A vertex with two outgoing boundary edges makes
+  // the patch no disk.
+  std::vector<std::uint32_t> loop;  // the outer loop's vertices, in order
+  for (int round = 0;; ++round) {
+    std::unordered_map<std::uint32_t, std::uint32_t> next;
+    std::unordered_map<std::uint32_t, std::uint32_t> across_of;  // boundary edge start -> the triangle across (or kNoIndex)
+    for (std::uint32_t t : tris)
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t n = neighbours[t][k];
+        if (n != kNoIndex && in.count(n)) continue;
+        const std::uint32_t a = input.triangles[t][k], b = input.triangles[t][(k + 1) % 3];
+        if (!next.emplace(a, b).second) return std::nullopt;
+        across_of.emplace(a, n);
+      }
+    if (next.empty()) return std::nullopt;  // a closed surface, not a disk
+    // Split into loops; the longest (in length) is the outer one.
+    std::unordered_set<std::uint32_t> visited;
+    std::vector<std::vector<std::uint32_t>> loops;
+    std::vector<double> lengths;
+    std::vector<std::uint32_t> starts;
+    for (const auto& [a, b] : next) starts.push_back(a);
+    std::sort(starts.begin(), starts.end());  // deterministic
+    for (std::uint32_t a0 : starts) {
+      if (visited.count(a0)) continue;
+      loops.emplace_back();
+      double length = 0;
+      for (std::uint32_t a = a0; !visited.count(a);) {
+        visited.insert(a);
+        loops.back().push_back(a);
+        const auto it = next.find(a);
+        if (it == next.end()) return std::nullopt;  // open chain: not manifold here
+        length += norm(input.positions[it->second] - input.positions[a]);
+        a = it->second;
+      }
+      lengths.push_back(length);
+    }
+    const std::size_t outer =
+        static_cast<std::size_t>(std::max_element(lengths.begin(), lengths.end()) - lengths.begin());
+    if (loops.size() == 1) {
+      loop = std::move(loops[0]);
+      break;
+    }
+    if (round == kFillRounds) return std::nullopt;
+    // Fill the holes by the triangles across their edges (an input
+    // boundary there: the input's own hole, which stays).
+    for (std::size_t l = 0; l < loops.size(); ++l) {
+      if (l == outer) continue;
+      for (std::uint32_t a : loops[l]) {
+        const std::uint32_t n = across_of.at(a);
+        if (n == kNoIndex) return std::nullopt;
+        add(n);
+      }
+    }
+    if (tris.size() > max_triangles) return std::nullopt;
+  }
+  // Euler characteristic 1 for a disk with one boundary loop.
+  InputPatch patch;
+  patch.input_ = &input;
+  std::sort(tris.begin(), tris.end());
+  patch.triangles_ = tris;
+  for (std::uint32_t t : tris)
+    for (std::uint32_t v : input.triangles[t]) patch.vertices_.push_back(v);
+  std::sort(patch.vertices_.begin(), patch.vertices_.end());
+  patch.vertices_.erase(std::unique(patch.vertices_.begin(), patch.vertices_.end()), patch.vertices_.end());
+  std::unordered_set<std::uint64_t> edges;
+  for (std::uint32_t t : tris)
+    for (int k = 0; k < 3; ++k) edges.insert(edge_key(input.triangles[t][k], input.triangles[t][(k + 1) % 3]));
+  const auto chi = static_cast<long long>(patch.vertices_.size()) - static_cast<long long>(edges.size()) +
+                   static_cast<long long>(tris.size());
+  if (chi != 1) return std::nullopt;
+  // The loop onto the unit circle by arc length, counter-clockwise (the
+  // loop runs as its triangles do, so they come out counter-clockwise).
+  double total = 0;
+  std::vector<double> at(loop.size(), 0.0);
+  for (std::size_t i = 0; i < loop.size(); ++i) {
+    at[i] = total;
+    total += norm(input.positions[loop[(i + 1) % loop.size()]] - input.positions[loop[i]]);
+  }
+  if (!(total > 0)) return std::nullopt;
+  auto local = [&](std::uint32_t v) {
+    return static_cast<std::uint32_t>(std::lower_bound(patch.vertices_.begin(), patch.vertices_.end(), v) -
+                                      patch.vertices_.begin());
+  };
+  std::vector<std::optional<PlanePoint>> fixed(patch.vertices_.size());
+  for (std::size_t i = 0; i < loop.size(); ++i) {
+    const double angle = 2.0 * std::numbers::pi * at[i] / total;
+    fixed[local(loop[i])] = PlanePoint{std::cos(angle), std::sin(angle)};
+  }
+  std::vector<Triangle> local_triangles;
+  local_triangles.reserve(tris.size());
+  for (std::uint32_t t : tris) {
+    const Triangle& u = input.triangles[t];
+    local_triangles.push_back({local(u[0]), local(u[1]), local(u[2])});
+  }
+  std::vector<Vec3d> local_positions;
+  for (std::uint32_t v : patch.vertices_) local_positions.push_back(input.positions[v]);
+  std::optional<std::vector<PlanePoint>> plane =
+      tutte_embedding(patch.vertices_.size(), local_triangles, fixed, local_positions);
+  if (!plane) return std::nullopt;
+  patch.plane_ = std::move(*plane);
+  return patch;
+}
+
+std::optional<PlanePoint> InputPatch::to_plane(std::uint32_t t, Vec3d p) const {
+  if (!std::binary_search(triangles_.begin(), triangles_.end(), t)) return std::nullopt;
+  const Triangle& u = input_->triangles[t];
+  const std::optional<std::array<double, 3>> w =
+      barycentric(input_->positions[u[0]], input_->positions[u[1]], input_->positions[u[2]], p);
+  if (!w) return std::nullopt;
+  PlanePoint q;
+  for (int k = 0; k < 3; ++k) {
+    const PlanePoint c = plane_of(u[k]);
+    q.u += (*w)[k] * c.u;
+    q.v += (*w)[k] * c.v;
+  }
+  return q;
+}
+
+std::optional<Vec3d> InputPatch::to_surface(PlanePoint q) const {
+  // The triangle where q's smallest barycentric coordinate is largest (q
+  // inside it if that is >= 0; a little below 0 on a shared edge).
+  constexpr double kTolerance = -1e-9;
+  double best = -std::numeric_limits<double>::infinity();
+  std::optional<Vec3d> out;
+  for (std::uint32_t t : triangles_) {
+    const Triangle& u = input_->triangles[t];
+    const PlanePoint a = plane_of(u[0]), b = plane_of(u[1]), c = plane_of(u[2]);
+    const double area = orient2(a, b, c);
+    if (!(area > 0)) continue;
+    const double wa = orient2(q, b, c) / area, wb = orient2(a, q, c) / area, wc = 1.0 - wa - wb;
+    const double low = std::min({wa, wb, wc});
+    if (low <= best) continue;
+    best = low;
+    out = wa * input_->positions[u[0]] + wb * input_->positions[u[1]] + wc * input_->positions[u[2]];
+  }
+  if (best < kTolerance) return std::nullopt;
+  return out;
+}
+
+std::optional<std::vector<PlanePoint>> tutte_embedding(std::size_t n, std::span<const Triangle> triangles,
+                                                       std::span<const std::optional<PlanePoint>> fixed,
+                                                       std::span<const Vec3d> positions) {
+  std::vector<std::uint32_t> unknown(n, kNoIndex);
+  std::uint32_t m = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!fixed[i]) unknown[i] = m++;
+  std::vector<PlanePoint> out(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (fixed[i]) out[i] = *fixed[i];
+  if (m == 0) return out;
+  // Weights per directed edge (x, y): 1 (uniform), or Floater's mean value
+  // weight tan(a/2)/|y - x| summed over the angles a at x of the triangles
+  // on the edge (positive wherever the triangles have area); a row with a
+  // degenerate weight falls back to uniform.
+  std::unordered_map<std::uint64_t, double> weight;  // key: x << 32 | y
+  std::vector<char> uniform(n, positions.empty() ? 1 : 0);
+  auto directed = [](std::uint32_t x, std::uint32_t y) { return (static_cast<std::uint64_t>(x) << 32) | y; };
+  for (const Triangle& t : triangles)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t x = t[k], y = t[(k + 1) % 3], z = t[(k + 2) % 3];
+      if (positions.empty()) {
+        weight[directed(x, y)] = 1.0;
+        weight[directed(y, x)] = 1.0;
+        continue;
+      }
+      const Vec3d e1 = positions[y] - positions[x], e2 = positions[z] - positions[x];
+      const double l1 = norm(e1), l2 = norm(e2);
+      const double angle = std::atan2(norm(cross(e1, e2)), dot(e1, e2));
+      const double half = std::tan(0.5 * angle);
+      if (!(l1 > 0) || !(l2 > 0) || !(half > 0) || !std::isfinite(half)) uniform[x] = 1;
+      weight[directed(x, y)] += l1 > 0 ? half / l1 : 0.0;
+      weight[directed(x, z)] += l2 > 0 ? half / l2 : 0.0;
+    }
+  std::vector<std::uint64_t> keys;
+  keys.reserve(weight.size());
+  for (const auto& [key, w] : weight) keys.push_back(key);
+  std::sort(keys.begin(), keys.end());  // deterministic sums
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(m, 2);
+  std::vector<double> degree(m, 0.0);
+  for (std::uint64_t key : keys) {
+    const auto x = static_cast<std::uint32_t>(key >> 32), y = static_cast<std::uint32_t>(key & 0xffffffffu);
+    if (unknown[x] == kNoIndex) continue;
+    const double w = uniform[x] ? 1.0 : weight[key];
+    if (!(w > 0) || !std::isfinite(w)) return std::nullopt;
+    degree[unknown[x]] += w;
+    if (unknown[y] != kNoIndex) {
+      entries.emplace_back(unknown[x], unknown[y], -w);
+    } else {
+      rhs(unknown[x], 0) += w * out[y].u;
+      rhs(unknown[x], 1) += w * out[y].v;
+    }
+  }
+  for (std::uint32_t i = 0; i < m; ++i) {
+    if (degree[i] == 0) return std::nullopt;
+    entries.emplace_back(i, i, degree[i]);
+  }
+  Eigen::SparseMatrix<double> a(m, m);
+  a.setFromTriplets(entries.begin(), entries.end());
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
+  solver.compute(a);
+  if (solver.info() != Eigen::Success) return std::nullopt;
+  const Eigen::MatrixXd x = solver.solve(rhs);
+  if (solver.info() != Eigen::Success) return std::nullopt;
+  for (std::size_t i = 0; i < n; ++i)
+    if (unknown[i] != kNoIndex) {
+      out[i] = {x(unknown[i], 0), x(unknown[i], 1)};
+      if (!std::isfinite(out[i].u) || !std::isfinite(out[i].v)) return std::nullopt;
+    }
+  return out;
+}
+
+}  // namespace nmc
