@@ -1341,6 +1341,9 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
         if (!options.quiet) std::fprintf(stderr, "nmc: remesh: base %zu: untangle\n", r.stats.base_vertices);
         UntangleOptions untangle;
         untangle.on_surface = r.stats.fit_vertices == 0;  // not fitted: every vertex on the input
+        // The region re-embedding for the remesh alone: for coding, its
+        // non-normal vertices cost more than its flipped faces (untangle.h).
+        untangle.reembed_regions = remesh_choice;
         const UntangleStats untangled =
             untangle_flipped_faces(surface, r.surface->mesh, r.surface->positions, r.non_normal, untangle);
         r.stats.untangled_vertices = untangled.moved_vertices;

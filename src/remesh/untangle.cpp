@@ -107,7 +107,12 @@ class Untangler {
  public:
   Untangler(const InputSurface& input, const SemiRegularMesh& mesh, std::vector<Vec3d>& positions,
             std::vector<char>& non_normal, const UntangleOptions& options)
-      : input_(input), mesh_(mesh), pos_(positions), non_normal_(non_normal), on_surface_(options.on_surface) {
+      : input_(input),
+        mesh_(mesh),
+        pos_(positions),
+        non_normal_(non_normal),
+        on_surface_(options.on_surface),
+        reembed_(options.reembed_regions) {
     const std::size_t n = mesh.num_vertices();
     TriangleMesh extracted = mesh.extract(std::span<const Vec3d>(positions));
     // A follower on the input (on_surface) to within 1e-11 of the diagonal:
@@ -178,7 +183,7 @@ class Untangler {
     }
     // Region re-embeddings last (untangle.h, 4): measured (2026-12-21)
     // horse at 1,100 base vertices 17 -> 2, nefertiti 34 -> 1, feline 2 -> 0.
-    for (int round = 0; round < kSingleRounds && reembed_regions() > 0; ++round) {
+    for (int round = 0; round < kSingleRounds && reembed_ && reembed_regions() > 0; ++round) {
     }
     stats.flipped_after = count_all();
     stats.non_normal_added = non_normal_count_ - initial_non_normal_;
@@ -784,6 +789,7 @@ class Untangler {
   std::size_t non_normal_count_ = 0, initial_non_normal_ = 0, budget_ = 0;
   std::vector<std::uint8_t> moved_;  // per vertex, see commit()
   const bool on_surface_;
+  const bool reembed_;  // stage 4 (UntangleOptions::reembed_regions)
   double tolerance_ = 0;
   bool follow_failed_ = false;  // a descendant could not follow (on_surface_) since the last revert or commit
   double error_floor_ = 0;       // per face, see error_change()

@@ -71,6 +71,12 @@ struct UntangleOptions {
   // descendant that follows goes to where its new line meets the input near
   // its old position (a move whose descendants cannot is not made).
   bool on_surface = false;
+  // Stage 4, the region re-embedding. It makes every vertex of a region and
+  // its readers outside non-normal, which costs bits when the remesh is
+  // coded: the coding remeshes of the bench (2026-12-21) fell from 68 to 10
+  // flipped faces on feline and from 67 to 32 on bunny, but their Butterfly
+  // curves lost up to 0.70 and 0.40 dB (feline at 4 bpv, bunny at 1.5).
+  bool reembed_regions = true;
 };
 
 struct UntangleStats {
