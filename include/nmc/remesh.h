@@ -31,7 +31,8 @@
 // budget of 10 % of the odd vertices); their normal descendants follow onto
 // their new lines and stay normal. Last, the regions around faces still
 // turned over are drawn again inside their outer ring in a flattened patch
-// of the input (Tutte's embedding), their vertices non-normal.
+// of the input (Tutte's embedding), their vertices non-normal (for
+// BaseChoice::Remesh only: coding remeshes skip it, see untangle.h).
 #pragma once
 
 #include <cstddef>
