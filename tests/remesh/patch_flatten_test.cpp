@@ -69,6 +69,21 @@ TEST(TutteEmbedding, MeanValueWeightsOfASymmetricFanAreEqual) {
   EXPECT_NEAR((*plane)[6].v, 0.0, 1e-12);
 }
 
+// A degenerate corner (the centre on a ring vertex: a zero-length edge and
+// zero angles) has no mean value weights; its row falls back to uniform
+// ones, so the centre lands at the mean of the fixed ring, as in the first
+// test.
+TEST(TutteEmbedding, DegenerateFanFallsBackToUniformWeights) {
+  TriangleMesh m = fan(4);
+  m.positions[4] = m.positions[0];
+  std::vector<std::optional<PlanePoint>> fixed = {PlanePoint{4, 3}, PlanePoint{2, 4}, PlanePoint{1, 3},
+                                                  PlanePoint{2, 2}, std::nullopt};
+  const auto plane = tutte_embedding(5, m.triangles, fixed, m.positions);
+  ASSERT_TRUE(plane.has_value());
+  EXPECT_NEAR((*plane)[4].u, 9.0 / 4, 1e-12);
+  EXPECT_NEAR((*plane)[4].v, 3.0, 1e-12);
+}
+
 // A free vertex with no fixed one to reach: no solution.
 TEST(TutteEmbedding, NothingFixedIsRefused) {
   const TriangleMesh m = fan(3);
