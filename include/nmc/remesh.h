@@ -55,7 +55,7 @@ enum class BaseChoice : std::uint8_t {
   // 5.0 and 7.0 × sqrt(V), measured, whatever the size, among those with at
   // most 10 % of their odd vertices non-normal (all of them if none is);
   // then, if the closest one keeps flipped faces after the fit and the
-  // untangling, the next two closest within 1 dB of it are finished too,
+  // untangling, the next four closest within 1 dB of it are finished too,
   // until one has none, and the one with the fewest (then the closest) wins.
   Remesh,
 };

@@ -112,8 +112,10 @@ constexpr std::size_t kCodingBaseSizes = 5;
 // The remesh choice's second criterion: of the kFlipChoiceCandidates closest
 // candidates, those within kFlipChoiceRms (RMS ratio: 1 dB) of the closest are
 // finished one by one until one has no flipped face, and the one with the
-// fewest is kept.
-constexpr std::size_t kFlipChoiceCandidates = 3;
+// fewest is kept. Measured (2026-12-21): with 3, nefertiti kept 1 flipped
+// face (1,564 base vertices; 1,117: 15; 1,564 unrelaxed: 6); the fourth,
+// 670, has none (88.10 -> 87.67 dB). Horse has 2 to 15 on all five.
+constexpr std::size_t kFlipChoiceCandidates = 5;
 constexpr double kFlipChoiceRms = 1.1220184543019633;
 constexpr std::size_t kSelectionSamples = 100000;
 // A larger candidate replaces a smaller one only if its remesh is at least

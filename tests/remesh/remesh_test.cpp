@@ -201,7 +201,8 @@ TEST(NormalRemesh, AutomaticChoiceIsDeterministicAndMatchesItsForcedSize) {
 // BaseChoice::Remesh (nmc remesh) takes the closest candidate, 2.0 and 3.0 x
 // sqrt(V) included; the coding choice's margin keeps smaller bases. The closest one
 // is therefore at least as large and at least as close (up to the metric's
-// sampling: 1 %).
+// sampling: 1 %). (Its second criterion, the fewest flipped faces, does not
+// run: the closest torus remesh has none, which is checked.)
 TEST(NormalRemesh, RemeshBaseChoiceIsAtLeastAsCloseAsTheCodingChoice) {
   const TriangleMesh input = make_torus(40, 20);  // candidates 5, 9, 14, 22, 36, 56, 84
   RemeshOptions remesh_choice;
@@ -217,6 +218,7 @@ TEST(NormalRemesh, RemeshBaseChoiceIsAtLeastAsCloseAsTheCodingChoice) {
   std::printf("base vertices: coding %zu (rms %.3g), remesh %zu (rms %.3g)\n", coding->stats.base_vertices, rms_coding,
               closest->stats.base_vertices, rms_closest);
   EXPECT_LE(rms_closest, 1.01 * rms_coding);
+  EXPECT_EQ(closest->stats.flipped_faces, 0u);
 }
 
 // Pierced vertices lie on the input and have purely normal Butterfly details.
