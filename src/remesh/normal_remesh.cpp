@@ -1345,7 +1345,7 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
         untangle.on_surface = r.stats.fit_vertices == 0;  // not fitted: every vertex on the input
         // The region re-embedding for the remesh alone: for coding, its
         // non-normal vertices cost more than its flipped faces (untangle.h).
-        untangle.reembed_regions = remesh_choice;
+        untangle.reembed_regions = remesh_choice;  // (off by default)
         const UntangleStats untangled =
             untangle_flipped_faces(surface, r.surface->mesh, r.surface->positions, r.non_normal, untangle);
         r.stats.untangled_vertices = untangled.moved_vertices;
@@ -1363,10 +1363,11 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
     // as normal-enough as it, and keeps the one with the fewest (then the
     // closest, fitted).
     std::size_t chosen = 0;
+    // (The first's class, before its untangling adds non-normal vertices.)
+    const bool front_enough = normal_enough(pool.front().result.stats);
     double chosen_rms = finish(pool.front());
     for (std::size_t i = 1; i < pool.size() && pool[chosen].result.stats.flipped_faces > 0; ++i) {
-      if (pool[i].rms > kFlipChoiceRms * pool.front().rms ||
-          normal_enough(pool[i].result.stats) != normal_enough(pool.front().result.stats))
+      if (pool[i].rms > kFlipChoiceRms * pool.front().rms || normal_enough(pool[i].result.stats) != front_enough)
         break;
       const double rms = finish(pool[i]);
       const std::size_t flips = pool[i].result.stats.flipped_faces, best_flips = pool[chosen].result.stats.flipped_faces;
@@ -1376,8 +1377,9 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
       }
     }
     RemeshResult& best = pool[chosen].result;
-    // The stage's wall time, every candidate included (their fits and
-    // untanglings too).
+    // The stage's wall time: every candidate's remesh and measurement (the
+    // fit and the untangling are timed apart, for the kept candidate; those
+    // of the other finished candidates are not reported).
     best.stats.seconds_refine = seconds_choice - best.stats.seconds_simplify;
     return std::move(best);
   } catch (const std::bad_alloc&) {

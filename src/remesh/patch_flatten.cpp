@@ -126,8 +126,8 @@ std::optional<InputPatch> InputPatch::grow(const TriangleMesh& input,
       break;
     }
     if (round == kFillRounds) return std::nullopt;
-    // Fill the holes by the triangles across their edges (an input
-    // boundary there: the input's own hole, which stays).
+    // Fill the holes by the triangles across their edges; a hole bounded
+    // by the input's own boundary cannot be filled: no disk.
     for (std::size_t l = 0; l < loops.size(); ++l) {
       if (l == outer) continue;
       for (std::uint32_t a : loops[l]) {
@@ -214,6 +214,7 @@ std::optional<Vec3d> InputPatch::to_surface(PlanePoint q) const {
     if (!(area > 0)) continue;
     const double wa = orient2(q, b, c) / area, wb = orient2(a, q, c) / area, wc = 1.0 - wa - wb;
     const double low = std::min({wa, wb, wc});
+    if (!std::isfinite(low)) continue;
     if (low <= best) continue;
     best = low;
     out = wa * input_->positions[u[0]] + wb * input_->positions[u[1]] + wc * input_->positions[u[2]];
@@ -233,6 +234,34 @@ std::optional<std::vector<PlanePoint>> tutte_embedding(std::size_t n, std::span<
   for (std::size_t i = 0; i < n; ++i)
     if (fixed[i]) out[i] = *fixed[i];
   if (m == 0) return out;
+  // Every free vertex must reach a fixed one (else the system is singular,
+  // which a factorization might not report in floating point).
+  {
+    std::vector<std::vector<std::uint32_t>> adjacent(n);
+    for (const Triangle& t : triangles)
+      for (int k = 0; k < 3; ++k) {
+        adjacent[t[k]].push_back(t[(k + 1) % 3]);
+        adjacent[t[(k + 1) % 3]].push_back(t[k]);
+      }
+    std::vector<char> reached(n, 0);
+    std::vector<std::uint32_t> stack;
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (fixed[i]) {
+        reached[i] = 1;
+        stack.push_back(i);
+      }
+    while (!stack.empty()) {
+      const std::uint32_t x = stack.back();
+      stack.pop_back();
+      for (std::uint32_t y : adjacent[x])
+        if (!reached[y]) {
+          reached[y] = 1;
+          stack.push_back(y);
+        }
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (!reached[i]) return std::nullopt;
+  }
   // Weights per directed edge (x, y): 1 (uniform), or Floater's mean value
   // weight tan(a/2)/|y - x| summed over the angles a at x of the triangles
   // on the edge (positive wherever the triangles have area); a row with a

@@ -76,7 +76,8 @@ struct UntangleOptions {
   // coded: the coding remeshes of the bench (2026-12-21) fell from 68 to 10
   // flipped faces on feline and from 67 to 32 on bunny, but their Butterfly
   // curves lost up to 0.70 and 0.40 dB (feline at 4 bpv, bunny at 1.5).
-  bool reembed_regions = true;
+  // Off by default: the remesher turns it on for BaseChoice::Remesh.
+  bool reembed_regions = false;
 };
 
 struct UntangleStats {

@@ -54,19 +54,25 @@ TEST(TutteEmbedding, UniformCentreIsTheMeanOfItsRing) {
   EXPECT_NEAR((*plane)[4].v, 3.0, 1e-12);
 }
 
-// Mean value weights tan(a/2)/r: the centre of a regular hexagon raised to
-// z = 1 sees every ring vertex at r = √2 under the same angle, so the
-// weights are equal and it lands at the mean of the fixed ring, which is
-// here an irregular hexagon: (1/6) Σ = (1/6)(0 + 1 + 1 + 0 - 1 - 1, ...).
-TEST(TutteEmbedding, MeanValueWeightsOfASymmetricFanAreEqual) {
-  const TriangleMesh m = fan(6, 1.0);
-  const PlanePoint ring[6] = {{2, 0}, {1, 1}, {-1, 2}, {-2, 0}, {-1, -1}, {1, -2}};
-  std::vector<std::optional<PlanePoint>> fixed(7);
-  for (int i = 0; i < 6; ++i) fixed[i] = ring[i];
-  const auto plane = tutte_embedding(7, m.triangles, fixed, m.positions);
+// Mean value weights tan(a/2)/r, by hand: the centre at the origin, its
+// ring (1, 0, 0), (0, 1, 0), (-1, 0, 0), (0, -2, 0). Every angle at the
+// centre is 90 degrees (tan 45° = 1), so ring vertex i gets 1/r_i from each
+// of its two triangles: weights 2, 2, 2, 1. With the ring fixed on the unit
+// square (1, 0), (0, 1), (-1, 0), (0, -1) the centre lands at
+// (2·(1, 0) + 2·(0, 1) + 2·(-1, 0) + 1·(0, -1)) / 7 = (0, 1/7); uniform
+// weights would give (0, 0).
+TEST(TutteEmbedding, MeanValueWeightsByHand) {
+  TriangleMesh m = fan(4);
+  m.positions[3] = {0, -2, 0};
+  const std::vector<std::optional<PlanePoint>> fixed = {PlanePoint{1, 0}, PlanePoint{0, 1}, PlanePoint{-1, 0},
+                                                        PlanePoint{0, -1}, std::nullopt};
+  const auto plane = tutte_embedding(5, m.triangles, fixed, m.positions);
   ASSERT_TRUE(plane.has_value());
-  EXPECT_NEAR((*plane)[6].u, 0.0, 1e-12);
-  EXPECT_NEAR((*plane)[6].v, 0.0, 1e-12);
+  EXPECT_NEAR((*plane)[4].u, 0.0, 1e-12);
+  EXPECT_NEAR((*plane)[4].v, 1.0 / 7, 1e-12);
+  const auto uniform = tutte_embedding(5, m.triangles, fixed);
+  ASSERT_TRUE(uniform.has_value());
+  EXPECT_NEAR((*uniform)[4].v, 0.0, 1e-12);
 }
 
 // A degenerate corner (the centre on a ring vertex: a zero-length edge and
@@ -103,9 +109,9 @@ TEST(TriangleNeighbours, SmallGridByHand) {
   EXPECT_EQ(across[3], (std::array<std::uint32_t, 3>{2, kNoIndex, 0}));
 }
 
-// A patch grown on a flat grid maps to the plane and back: every point of
-// its triangles returns to itself (to 1e-12), every triangle comes out
-// counter-clockwise, and the patch is the seed's two layers.
+// A patch grown on a flat grid (three layers around one triangle) maps to
+// the plane and back: every point of its triangles returns to itself (to
+// 1e-12), and every triangle comes out counter-clockwise.
 TEST(InputPatch, FlatGridRoundTrip) {
   const TriangleMesh m = grid(8, 8);
   const auto across = triangle_neighbours(m);

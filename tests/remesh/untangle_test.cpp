@@ -225,7 +225,9 @@ TEST(Untangle, UndoesAHalfTurnedRegion) {
   MetricOptions metric;
   metric.samples = 100000;
   const double psnr_before = measure_error(input, mesh.extract(h.positions), metric).value().psnr_db();
-  const UntangleStats stats = untangle_flipped_faces(*surface, mesh, h.positions, non_normal);
+  UntangleOptions options;
+  options.reembed_regions = true;
+  const UntangleStats stats = untangle_flipped_faces(*surface, mesh, h.positions, non_normal, options);
   EXPECT_EQ(stats.flipped_before, before);
   EXPECT_EQ(stats.flipped_after, 0u);
   EXPECT_EQ(count_flipped(*surface, mesh, h.positions), 0u);
