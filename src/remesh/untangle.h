@@ -27,7 +27,8 @@
 //    the input's normal at each face's centroid (as the flipped-face test
 //    does); each point on the input and, with the fit, as it is. Up to
 //    kSingleRounds passes, as in 1.
-// 4. Region re-embeddings. For each face still flipped, the regions of 1 to
+// 4. Region re-embeddings (UntangleOptions::reembed_regions). For each face
+//    still flipped, the regions of 1 to
 //    10 rings around it (their vertices all movable; the faces around them
 //    a disk with the next ring as its boundary) are drawn again: the input
 //    triangles nearest the region's vertices, grown by two layers, are
