@@ -423,6 +423,19 @@ class Untangler {
           }
           revert();
         };
+        // Makes the best candidate's move (v, then its followers); v leaves
+        // its line unless the move was along it.
+        auto keep_best = [&](bool off_line) {
+          set(v, best_point);
+          follow(v);
+          if (off_line) {
+            const std::uint32_t moved[] = {v};
+            commit(moved);
+          } else {
+            commit({});
+          }
+          ++moves;
+        };
         if (kernel) {
           if (!within_budget(v)) continue;
           for (const bool per_face : {false, true})
@@ -431,13 +444,7 @@ class Untangler {
               attempt(input_.closest_point(*k, hint));
               if (!on_surface_) attempt(*k);
             }
-          if (best < 0) {
-            set(v, best_point);
-            follow(v);
-            const std::uint32_t moved[] = {v};
-            commit(moved);
-            ++moves;
-          }
+          if (best < 0) keep_best(true);
           continue;
         }
         // First along the vertex's own line (a normal vertex stays normal).
@@ -451,10 +458,7 @@ class Untangler {
             attempt(from - t * length * frame.n);
           }
           if (best < 0) {
-            set(v, best_point);
-            follow(v);
-            commit({});
-            ++moves;
+            keep_best(false);
             continue;
           }
         }
@@ -485,13 +489,7 @@ class Untangler {
             }
           }
         }
-        if (best < 0) {
-          set(v, best_point);
-          follow(v);
-          const std::uint32_t moved[] = {v};
-          commit(moved);
-          ++moves;
-        }
+        if (best < 0) keep_best(true);
       }
     }
     return moves;
