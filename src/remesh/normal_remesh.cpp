@@ -118,6 +118,26 @@ constexpr std::size_t kCodingBaseSizes = 5;
 constexpr std::size_t kFlipChoiceCandidates = 5;
 constexpr double kFlipChoiceRms = 1.1220184543019633;
 constexpr std::size_t kSelectionSamples = 100000;
+// The refinement's cap on non-normal vertices. Once they exceed this
+// fraction of the odd vertices the budget allows, a leaf with a non-normal
+// corner is no longer split: where a vertex fell back, its children mostly
+// fall back too (fandisk, 2026-12-22: of the 1,538 vertices with a hit
+// refused for leaving its diamond, 1,192 had a non-normal end on their
+// parent edge), and the untangling needs what is left of its budget (10 %)
+// for its moves: fandisk's refinement used 9.71 %, and its untangling,
+// short of budget, left 38 faces turned over. Uncapped by default; the remesh
+// choice refines its chosen candidate again with the caps in turn while it
+// has flipped faces. Measured (fandisk at 64 base vertices, horse at 1,100):
+// caps 8 / 7 / 6 / 5 / 4 / 3 %: fandisk 24 / 17 / 9 / 6 / 8 / 5 flipped faces
+// (uncapped 38), 78.51 / 78.12 / 74.79 / 77.73 / 73.32 / 75.88 dB (78.59);
+// lower caps 3 to 6 faces, 67.5 to 72.7 dB. Horse: 5 and 4 % change nothing
+// (2 faces), 3 %: 0, 90.36 -> 89.22 dB. With 5 % for every candidate, 7 of the
+// 13 other meshes chose another base and lost 0.03 to 1.1 dB (none had
+// flipped faces).
+constexpr double kNoRefineCap = 1.0;
+constexpr double kRefineCaps[] = {0.05, 0.03};
+// A capped remesh is kept only within this RMS ratio (3 dB) of the uncapped.
+constexpr double kRefineCapRms = 1.4125375446227544;
 // A larger candidate replaces a smaller one only if its remesh is at least
 // 0.5 dB closer to the input (RMS ratio 10^(-0.5/20)): the base's positions
 // and connectivity are bytes at the lowest rates. Measured with "lowest RMS
@@ -390,8 +410,11 @@ bool intersect_line(Vec3d o, Vec3d d, Vec3d a, Vec3d b, Vec3d c, double& t, std:
 
 class Remesher {
  public:
-  Remesher(const TriangleMesh& input, const BaseDomain& domain, SemiRegularMesh& mesh, const RemeshOptions& options)
-      : in_(input), domain_(domain), mesh_(mesh), options_(options), charts_(mesh), rays_(input) {
+  // `refine_cap`: the refinement's cap on non-normal vertices, as a fraction
+  // of the odd vertices it may add (kRefineCaps; 1 or more: none).
+  Remesher(const TriangleMesh& input, const BaseDomain& domain, SemiRegularMesh& mesh, const RemeshOptions& options,
+           double refine_cap)
+      : in_(input), domain_(domain), mesh_(mesh), options_(options), refine_cap_(refine_cap), charts_(mesh), rays_(input) {
     Result<InputSurface> surface = InputSurface::build(input, 1);
     if (surface.ok()) surface_ = std::move(surface).value();
     boundary_mask_ = boundary_edge_mask(input.triangles);
@@ -476,6 +499,7 @@ class Remesher {
   const BaseDomain& domain_;
   SemiRegularMesh& mesh_;
   const RemeshOptions& options_;
+  const double refine_cap_;
   Charts charts_;
   RayCaster rays_;
   std::optional<InputSurface> surface_;  // empty if the query could not be built
@@ -1013,11 +1037,18 @@ void Remesher::run(std::vector<Vec3d>& positions, std::vector<char>& non_normal,
   for (std::uint32_t f = 0; f < mesh_.num_faces(0); ++f) queue.push(leaf(0, f));
   std::vector<std::size_t> faces_before;
   std::size_t next_report = budget / 10;
+  std::size_t non_normal_count = 0;  // of the placed vertices (after their fold repair)
   while (!queue.empty() && mesh_.num_vertices() < budget) {
     const Leaf top = queue.top();
     queue.pop();
     if (top.max_distance <= threshold) continue;
     if (top.level >= options_.levels || mesh_.is_split(top.level, top.face)) continue;
+    // Past the cap, a leaf with a non-normal corner stays a leaf (see
+    // kRefineCaps); its share of the budget goes to the other leaves.
+    if (static_cast<double>(non_normal_count) > refine_cap_ * static_cast<double>(budget - nb)) {
+      const Triangle& t = mesh_.corners(top.level, top.face);
+      if (non_normal[t[0]] || non_normal[t[1]] || non_normal[t[2]]) continue;
+    }
     faces_before.assign(static_cast<std::size_t>(mesh_.num_levels()) + 1, 0);
     for (int j = 0; j < mesh_.num_levels(); ++j) faces_before[static_cast<std::size_t>(j)] = mesh_.num_faces(j);
     const std::size_t vertices_before = mesh_.num_vertices();
@@ -1030,6 +1061,7 @@ void Remesher::run(std::vector<Vec3d>& positions, std::vector<char>& non_normal,
     if (surface_ && options_.pierce && options_.unfold)
       for (int pass = 0; pass < 2; ++pass)
         for (std::size_t v = vertices_before; v < mesh_.num_vertices(); ++v) unfold(static_cast<std::uint32_t>(v));
+    for (std::size_t v = vertices_before; v < mesh_.num_vertices(); ++v) non_normal_count += non_normal[v] != 0;
     // Faces split by this step (the leaf and its closure) are the parents of
     // the new child groups; hand their points down and queue the children.
     for (int j = 1; j < mesh_.num_levels(); ++j) {
@@ -1112,7 +1144,7 @@ std::size_t count_flipped_faces(const InputSurface& input, const TriangleMesh& r
 
 // One remesh with a given base size (0: the simplifier's default).
 Result<RemeshResult> remesh_with_base(const TriangleMesh& input, const CleanMesh& clean, const RemeshOptions& options,
-                                      std::size_t base_vertices, bool relax) {
+                                      std::size_t base_vertices, bool relax, double refine_cap) {
   auto start = std::chrono::steady_clock::now();
   SimplifyOptions simplify_options;
   simplify_options.target_vertices = base_vertices;
@@ -1135,7 +1167,7 @@ Result<RemeshResult> remesh_with_base(const TriangleMesh& input, const CleanMesh
   std::vector<Vec3d> positions;
   std::vector<char> non_normal;
   {
-    Remesher remesher(clean.mesh, domain, mesh, options);
+    Remesher remesher(clean.mesh, domain, mesh, options, refine_cap);
     remesher.run(positions, non_normal, result.stats);
     result.stats.unfolded_vertices = remesher.unfolded_;
     if (std::getenv("NMC_REMESH_DEBUG"))
@@ -1193,16 +1225,19 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
       RemeshResult result;
       double rms = 0, psnr_db = 0;
       std::size_t target = 0;
+      bool relax = true;
+      std::size_t refine_non_normal = 0;  // before the untangling adds its own
     };
-    auto evaluate = [&](std::size_t target, bool relax, bool quiet) -> Result<Candidate> {
+    auto evaluate = [&](std::size_t target, bool relax, bool quiet, double refine_cap = kNoRefineCap) -> Result<Candidate> {
       RemeshOptions own = options;
       own.quiet = quiet;
-      NMC_ASSIGN_OR_RETURN(RemeshResult remeshed, remesh_with_base(input, clean, own, target, relax));
+      NMC_ASSIGN_OR_RETURN(RemeshResult remeshed, remesh_with_base(input, clean, own, target, relax, refine_cap));
       MetricOptions metric;
       metric.samples = kSelectionSamples;
       NMC_ASSIGN_OR_RETURN(ErrorReport error,
                            measure_error(input, remeshed.surface->mesh.extract(remeshed.surface->positions), metric));
-      return Candidate{std::move(remeshed), error.rms, error.psnr_db(), target};
+      const std::size_t refined = remeshed.stats.non_normal;
+      return Candidate{std::move(remeshed), error.rms, error.psnr_db(), target, relax, refined};
     };
     const bool remesh_choice = options.base_choice == BaseChoice::Remesh;
     // The candidates kept, best first: one for coding; for the remesh
@@ -1375,6 +1410,37 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
         chosen = i;
         chosen_rms = rms;
       }
+    }
+    // Still turned over: the chosen candidate again with the refinement's
+    // non-normal vertices capped (kRefineCaps), which leaves the untangling
+    // room in the budget; kept if it has fewer flipped faces and its
+    // pierced remesh is within kRefineCapRms of the uncapped one's.
+    // Each cap is tried on the chosen size relaxed as chosen, then the other
+    // way if the relaxation moved a vertex (horse, 1,100 base vertices, 3 %:
+    // relaxed 3 faces, unrelaxed 0); a cap above what the refinement reached
+    // changes nothing and is skipped.
+    if (remesh_choice && options.pierce && options.untangle && pool[chosen].result.stats.flipped_faces > 0) {
+      const double uncapped_rms = pool[chosen].rms;
+      const std::size_t target = pool[chosen].target;
+      const bool relax = pool[chosen].relax, twin = pool[chosen].result.stats.base_relaxed || !relax;
+      const double refined = static_cast<double>(pool[chosen].refine_non_normal);
+      const double odd = static_cast<double>(pool[chosen].result.stats.vertices - pool[chosen].result.stats.base_vertices);
+      for (double cap : kRefineCaps)
+        for (int way = 0; way < (twin ? 2 : 1) && pool[chosen].result.stats.flipped_faces > 0; ++way) {
+          const bool r = way == 0 ? relax : !relax;
+          if (way == 0 && refined <= cap * odd) continue;
+          if (!options.quiet)
+            std::fprintf(stderr, "nmc: remesh: %zu flipped faces: base %zu%s again, non-normal vertices capped at %.0f%%\n",
+                         pool[chosen].result.stats.flipped_faces, target, r ? "" : " (not relaxed)", 100.0 * cap);
+          Result<Candidate> capped = evaluate(target, r, true, cap);
+          if (!capped.ok()) return capped.status();
+          if (capped->rms > kRefineCapRms * uncapped_rms) continue;
+          const double rms = finish(*capped);
+          if (capped->result.stats.flipped_faces < pool[chosen].result.stats.flipped_faces) {
+            pool[chosen] = std::move(capped).value();
+            chosen_rms = rms;
+          }
+        }
     }
     RemeshResult& best = pool[chosen].result;
     // The stage's wall time: every candidate's remesh and measurement (the
