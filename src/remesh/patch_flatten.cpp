@@ -1,9 +1,11 @@
 // See patch_flatten.h.
 #include "remesh/patch_flatten.h"
 
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 #include <Eigen/SparseCore>
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -64,6 +66,127 @@ std::vector<std::array<std::uint32_t, 3>> triangle_neighbours(const TriangleMesh
 PlanePoint InputPatch::plane_of(std::uint32_t input_vertex) const {
   const auto it = std::lower_bound(vertices_.begin(), vertices_.end(), input_vertex);
   return plane_[static_cast<std::size_t>(it - vertices_.begin())];
+}
+
+// True if the plane points of a disk patch, in a map about isometric in
+// scale (conformal_map pins two vertices at their 3D distance), are one to
+// one: every triangle counter-clockwise with at least kMinPlaneArea of its
+// 3D area, and the boundary loop not crossing itself. (A triangulated disk
+// whose triangles all keep their orientation and whose boundary is a simple
+// curve is embedded.)
+bool one_to_one(const TriangleMesh& input, const std::vector<std::uint32_t>& tris,
+                const std::vector<std::uint32_t>& vertices, const std::vector<std::uint32_t>& loop,
+                const std::vector<PlanePoint>& plane) {
+  constexpr double kMinPlaneArea = 0.05;
+  auto local = [&](std::uint32_t v) {
+    return static_cast<std::size_t>(std::lower_bound(vertices.begin(), vertices.end(), v) - vertices.begin());
+  };
+  for (std::uint32_t t : tris) {
+    const Triangle& u = input.triangles[t];
+    const double area3 =
+        norm(cross(input.positions[u[1]] - input.positions[u[0]], input.positions[u[2]] - input.positions[u[0]]));
+    if (!(orient2(plane[local(u[0])], plane[local(u[1])], plane[local(u[2])]) > kMinPlaneArea * area3))
+      return false;
+  }
+  const std::size_t n = loop.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // adjacent through the wrap
+      const PlanePoint a = plane[local(loop[i])], b = plane[local(loop[(i + 1) % n])];
+      const PlanePoint c = plane[local(loop[j])], d = plane[local(loop[(j + 1) % n])];
+      const double o1 = orient2(a, b, c), o2 = orient2(a, b, d), o3 = orient2(c, d, a), o4 = orient2(c, d, b);
+      if (((o1 > 0) != (o2 > 0)) && ((o3 > 0) != (o4 > 0))) return false;
+    }
+  return true;
+}
+
+// Least squares conformal map of a disk patch (Lévy, Petitjean, Ray,
+// Maillot, "Least squares conformal maps for automatic texture atlas
+// generation", 2002): per triangle, in its own plane's complex coordinate z,
+// the map U is conformal where sum_j (z_{j+2} - z_{j+1}) U_j = 0 (the
+// Cauchy-Riemann condition of the linear interpolant, up to the factor
+// i / (4 A)); the squared residuals, each over the triangle's area, are
+// minimized with two boundary vertices pinned. A developable patch (a plane
+// meeting a wall at a crease) comes out isometric, where the mean value map
+// onto a circle squeezed the wall (fandisk's regions). nullopt if the
+// solve fails.
+std::optional<std::vector<PlanePoint>> conformal_map(const TriangleMesh& input, const std::vector<std::uint32_t>& tris,
+                                                     const std::vector<std::uint32_t>& vertices,
+                                                     const std::vector<std::uint32_t>& loop) {
+  const std::size_t n = vertices.size();
+  if (n < 3 || loop.size() < 2) return std::nullopt;
+  auto local = [&](std::uint32_t v) {
+    return static_cast<std::uint32_t>(std::lower_bound(vertices.begin(), vertices.end(), v) - vertices.begin());
+  };
+  // Pinned: the first loop vertex and the loop vertex farthest from it.
+  const std::uint32_t p0 = loop[0];
+  std::uint32_t p1 = loop[1];
+  double far = -1;
+  for (std::uint32_t v : loop)
+    if (const double d = norm(input.positions[v] - input.positions[p0]); d > far) {
+      far = d;
+      p1 = v;
+    }
+  if (!(far > 0)) return std::nullopt;
+  const std::uint32_t pin0 = local(p0), pin1 = local(p1);
+  std::vector<std::uint32_t> unknown(n, kNoIndex);
+  std::uint32_t m = 0;
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (i != pin0 && i != pin1) unknown[i] = m++;
+  const PlanePoint pinned0{0, 0}, pinned1{far, 0};
+  // Unknowns: u of free vertex k at 2k, v at 2k + 1.
+  std::vector<Eigen::Triplet<double>> entries;
+  std::vector<double> rhs;
+  std::size_t row = 0;
+  for (std::uint32_t t : tris) {
+    const Triangle& tri = input.triangles[t];
+    const Vec3d a = input.positions[tri[0]], b = input.positions[tri[1]], c = input.positions[tri[2]];
+    const Vec3d normal = cross(b - a, c - a);
+    const double twice_area = norm(normal);
+    const double ab = norm(b - a);
+    if (!(twice_area > 0) || !(ab > 0)) continue;
+    const Vec3d ex = (b - a) / ab, ey = cross(normal / twice_area, ex);
+    const PlanePoint z[3] = {{0, 0}, {ab, 0}, {dot(c - a, ex), dot(c - a, ey)}};
+    const double w = 1.0 / std::sqrt(0.5 * twice_area);
+    double re_rhs = 0, im_rhs = 0;
+    for (int j = 0; j < 3; ++j) {
+      // e_j = z_{j+2} - z_{j+1} = ea + i eb; e_j U_j = (ea u - eb v) + i (ea v + eb u).
+      const PlanePoint p = z[(j + 2) % 3], q = z[(j + 1) % 3];
+      const double ea = w * (p.u - q.u), eb = w * (p.v - q.v);
+      const std::uint32_t i = local(tri[static_cast<std::size_t>(j)]);
+      if (unknown[i] == kNoIndex) {
+        const PlanePoint fixed = i == pin0 ? pinned0 : pinned1;
+        re_rhs -= ea * fixed.u - eb * fixed.v;
+        im_rhs -= ea * fixed.v + eb * fixed.u;
+        continue;
+      }
+      const auto k = static_cast<Eigen::Index>(2 * unknown[i]);
+      entries.emplace_back(static_cast<Eigen::Index>(row), k, ea);
+      entries.emplace_back(static_cast<Eigen::Index>(row), k + 1, -eb);
+      entries.emplace_back(static_cast<Eigen::Index>(row + 1), k, eb);
+      entries.emplace_back(static_cast<Eigen::Index>(row + 1), k + 1, ea);
+    }
+    rhs.push_back(re_rhs);
+    rhs.push_back(im_rhs);
+    row += 2;
+  }
+  if (m == 0) return std::nullopt;
+  Eigen::SparseMatrix<double> system(static_cast<Eigen::Index>(row), static_cast<Eigen::Index>(2 * m));
+  system.setFromTriplets(entries.begin(), entries.end());
+  const Eigen::Map<const Eigen::VectorXd> b(rhs.data(), static_cast<Eigen::Index>(rhs.size()));
+  const Eigen::SparseMatrix<double> normal_matrix = system.transpose() * system;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(normal_matrix);
+  if (solver.info() != Eigen::Success) return std::nullopt;
+  const Eigen::VectorXd x = solver.solve(system.transpose() * b);
+  if (solver.info() != Eigen::Success) return std::nullopt;
+  std::vector<PlanePoint> plane(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (i == pin0) plane[i] = pinned0;
+    else if (i == pin1) plane[i] = pinned1;
+    else plane[i] = {x(2 * unknown[i]), x(2 * unknown[i] + 1)};
+    if (!std::isfinite(plane[i].u) || !std::isfinite(plane[i].v)) return std::nullopt;
+  }
+  return plane;
 }
 
 std::optional<InputPatch> InputPatch::grow(const TriangleMesh& input,
@@ -153,6 +276,13 @@ std::optional<InputPatch> InputPatch::grow(const TriangleMesh& input,
   const auto chi = static_cast<long long>(patch.vertices_.size()) - static_cast<long long>(edges.size()) +
                    static_cast<long long>(tris.size());
   if (chi != 1) return std::nullopt;
+  // The least squares conformal map where it is one to one; else the mean
+  // value map onto the unit circle (one to one by Floater's theorem).
+  if (std::optional<std::vector<PlanePoint>> conformal = conformal_map(input, tris, patch.vertices_, loop);
+      conformal && one_to_one(input, tris, patch.vertices_, loop, *conformal)) {
+    patch.plane_ = std::move(*conformal);
+    return patch;
+  }
   // The loop onto the unit circle by arc length, counter-clockwise (the
   // loop runs as its triangles do, so they come out counter-clockwise).
   double total = 0;

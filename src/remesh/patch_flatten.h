@@ -6,8 +6,11 @@
 // boundary fixed on a convex polygon, each interior vertex of a triangulated
 // disk at the mean of its neighbours gives an embedding without fold; and
 // Floater, "Mean value coordinates" (2003) — positive weights from a 3D
-// triangulation's angles, with the same guarantee. Used twice: for the input
-// patch (mean value weights, boundary on a circle) and for the remesh region
+// triangulation's angles, with the same guarantee; Lévy, Petitjean, Ray,
+// Maillot, "Least squares conformal maps for automatic texture atlas
+// generation" (2002) — the conformal map with a free boundary. Tutte's map
+// is used twice: for the input patch where its conformal map is not one to
+// one (mean value weights, boundary on a circle) and for the remesh region
 // (uniform weights, boundary where its vertices fall in the patch's plane).
 #pragma once
 
@@ -34,11 +37,16 @@ std::vector<std::array<std::uint32_t, 3>> triangle_neighbours(const TriangleMesh
 class InputPatch {
  public:
   // The seed triangles grown by `layers` layers of triangles across edges,
-  // with any hole filled (up to kFillRounds rounds), mapped onto the unit
-  // disk: the boundary by arc length onto the circle, the interior by
+  // with any hole filled (up to kFillRounds rounds), mapped onto the plane:
+  // by the least squares conformal map (two boundary vertices pinned at
+  // their distance) where that is one to one, which keeps a developable
+  // patch isometric (a plane meeting a wall at a crease); else onto the unit
+  // disk, the boundary by arc length onto the circle and the interior by
   // Floater's mean value weights (closer to conformal than uniform ones,
-  // which pinched the untangling's regions in the plane). nullopt if the
-  // grown set is not one topological disk, or exceeds max_triangles.
+  // which pinched the untangling's regions in the plane). The disk map
+  // squeezed fandisk's walls, and the regions re-embedded there pulled
+  // their vertices off them. nullopt if the grown set is not one
+  // topological disk, or exceeds max_triangles.
   static constexpr int kFillRounds = 6;
   static std::optional<InputPatch> grow(const TriangleMesh& input,
                                         const std::vector<std::array<std::uint32_t, 3>>& neighbours,
