@@ -57,6 +57,11 @@ enum class BaseChoice : std::uint8_t {
   // then, if the closest one keeps flipped faces after the fit and the
   // untangling, the next four closest within 1 dB of it are finished too,
   // until one has none, and the one with the fewest (then the closest) wins.
+  // If that one still keeps some, its size is refined again with the
+  // refinement's non-normal vertices capped at 5 %, then 3 %, of its odd
+  // vertices (past the cap, faces with a non-normal corner are no longer
+  // split, which leaves the untangling budget), relaxed as chosen and the
+  // other way, kept if it has fewer and stays within 3 dB.
   Remesh,
 };
 
