@@ -57,11 +57,11 @@ enum class BaseChoice : std::uint8_t {
   // then, if the closest one keeps flipped faces after the fit and the
   // untangling, the next four closest within 1 dB of it are finished too,
   // until one has none, and the one with the fewest (then the closest) wins.
-  // If that one still keeps some, its size is refined again with the
-  // refinement's non-normal vertices capped at 5 %, then 3 %, of its odd
-  // vertices (past the cap, faces with a non-normal corner are no longer
-  // split, which leaves the untangling budget), relaxed as chosen and the
-  // other way, kept if it has fewer and stays within 3 dB.
+  // If that one still keeps some, its size is refined again with fallback
+  // thresholds of 5 %, then 3 % (refine_fallback_threshold: past it, faces
+  // with a non-normal corner are no longer split, which leaves the
+  // untangling budget), relaxed as chosen and the other way, kept if it has
+  // fewer and stays within 3 dB.
   Remesh,
 };
 
@@ -75,6 +75,13 @@ struct RemeshOptions {
   bool fit = true;                // least-squares normal offsets (see above; with pierce only); false: vertices on the input
   bool unfold = true;             // fold repair: a new vertex that turns its faces over moves (see above; with pierce only)
   bool untangle = true;           // last: vertices of faces still turned over move along the input (see above; with pierce only)
+  // The refinement's fallback threshold, a fraction of the odd vertices its
+  // budget allows, [0, 1]: once the non-normal vertices exceed it, a face
+  // with a non-normal corner is no longer split (its children would mostly
+  // fall back too); other faces still are, so it is no bound (1: none).
+  // BaseChoice::Remesh also tries thresholds of its own, below this one,
+  // when flipped faces remain.
+  double refine_fallback_threshold = 1.0;
   bool quiet = true;              // progress on stderr
   Status validate() const;
 };

@@ -118,26 +118,29 @@ constexpr std::size_t kCodingBaseSizes = 5;
 constexpr std::size_t kFlipChoiceCandidates = 5;
 constexpr double kFlipChoiceRms = 1.1220184543019633;
 constexpr std::size_t kSelectionSamples = 100000;
-// The refinement's cap on non-normal vertices. Once they exceed this
-// fraction of the odd vertices the budget allows, a leaf with a non-normal
-// corner is no longer split: where a vertex fell back, its children mostly
-// fall back too (fandisk, 2026-12-22: of the 1,538 vertices with a hit
-// refused for leaving its diamond, 1,192 had a non-normal end on their
-// parent edge), and the untangling needs what is left of its budget (10 %)
-// for its moves: fandisk's refinement used 9.71 %, and its untangling,
-// short of budget, left 38 faces turned over. Uncapped by default; the remesh
-// choice refines its chosen candidate again with the caps in turn while it
-// has flipped faces. Measured (fandisk at 64 base vertices, horse at 1,100):
-// caps 8 / 7 / 6 / 5 / 4 / 3 %: fandisk 24 / 17 / 9 / 6 / 8 / 5 flipped faces
-// (uncapped 38), 78.51 / 78.12 / 74.79 / 77.73 / 73.32 / 75.88 dB (78.59);
-// lower caps 3 to 6 faces, 67.5 to 72.7 dB. Horse: 5 and 4 % change nothing
-// (2 faces), 3 %: 0, 90.36 -> 89.22 dB. With 5 % for every candidate, 7 of the
-// 13 other meshes chose another base and lost 0.03 to 1.1 dB (none had
-// flipped faces).
-constexpr double kNoRefineCap = 1.0;
-constexpr double kRefineCaps[] = {0.05, 0.03};
-// A capped remesh is kept only within this RMS ratio (3 dB) of the uncapped.
-constexpr double kRefineCapRms = 1.4125375446227544;
+// The refinement's fallback threshold. Once the non-normal vertices exceed
+// this fraction of the odd vertices the budget allows, a leaf with a
+// non-normal corner is no longer split (a throttle, not a bound: leaves with
+// normal corners still split, and their new vertices may fall back). Where
+// a vertex fell back, its children mostly fall back too (fandisk,
+// 2026-12-21: of the 1,538 vertices with a hit refused for leaving its
+// diamond, 1,192 had a non-normal end on their parent edge), and the
+// untangling needs what is left of its budget (10 %) for its moves:
+// fandisk's refinement used 9.71 %, and its untangling, short of budget,
+// left 38 faces turned over. None by default
+// (RemeshOptions::refine_fallback_threshold); the remesh choice refines its
+// chosen candidate again with kRefineThresholds in turn while it has
+// flipped faces. Measured (fandisk at 64 base vertices, horse at 1,100),
+// thresholds 8 / 7 / 6 / 5 / 4 / 3 %: fandisk 24 / 17 / 9 / 6 / 8 / 5
+// flipped faces (none: 38), 78.51 / 78.12 / 74.79 / 77.73 / 73.32 / 75.88 dB
+// (78.59); lower ones 3 to 6 faces, 67.5 to 72.7 dB. Horse: 5 and 4 %
+// change nothing (2 faces); 3 %: relaxed 3, unrelaxed 0 (90.36 -> 89.22 dB).
+// With 5 % for every candidate, 7 of the 13 other meshes chose another base
+// and lost 0.03 to 1.1 dB (none had flipped faces).
+constexpr double kRefineThresholds[] = {0.05, 0.03};
+// A remesh with a threshold is kept only within this RMS ratio (3 dB) of the
+// one without.
+constexpr double kRefineThresholdRms = 1.4125375446227544;
 // A larger candidate replaces a smaller one only if its remesh is at least
 // 0.5 dB closer to the input (RMS ratio 10^(-0.5/20)): the base's positions
 // and connectivity are bytes at the lowest rates. Measured with "lowest RMS
@@ -410,11 +413,12 @@ bool intersect_line(Vec3d o, Vec3d d, Vec3d a, Vec3d b, Vec3d c, double& t, std:
 
 class Remesher {
  public:
-  // `refine_cap`: the refinement's cap on non-normal vertices, as a fraction
-  // of the odd vertices it may add (kRefineCaps; 1 or more: none).
+  // `refine_threshold`: the refinement's fallback threshold, a fraction of
+  // the odd vertices it may add (RemeshOptions::refine_fallback_threshold,
+  // kRefineThresholds; 1: none).
   Remesher(const TriangleMesh& input, const BaseDomain& domain, SemiRegularMesh& mesh, const RemeshOptions& options,
-           double refine_cap)
-      : in_(input), domain_(domain), mesh_(mesh), options_(options), refine_cap_(refine_cap), charts_(mesh), rays_(input) {
+           double refine_threshold)
+      : in_(input), domain_(domain), mesh_(mesh), options_(options), refine_threshold_(refine_threshold), charts_(mesh), rays_(input) {
     Result<InputSurface> surface = InputSurface::build(input, 1);
     if (surface.ok()) surface_ = std::move(surface).value();
     boundary_mask_ = boundary_edge_mask(input.triangles);
@@ -499,7 +503,7 @@ class Remesher {
   const BaseDomain& domain_;
   SemiRegularMesh& mesh_;
   const RemeshOptions& options_;
-  const double refine_cap_;
+  const double refine_threshold_;
   Charts charts_;
   RayCaster rays_;
   std::optional<InputSurface> surface_;  // empty if the query could not be built
@@ -1043,9 +1047,9 @@ void Remesher::run(std::vector<Vec3d>& positions, std::vector<char>& non_normal,
     queue.pop();
     if (top.max_distance <= threshold) continue;
     if (top.level >= options_.levels || mesh_.is_split(top.level, top.face)) continue;
-    // Past the cap, a leaf with a non-normal corner stays a leaf (see
-    // kRefineCaps); its share of the budget goes to the other leaves.
-    if (static_cast<double>(non_normal_count) > refine_cap_ * static_cast<double>(budget - nb)) {
+    // Past the threshold, a leaf with a non-normal corner stays a leaf (see
+    // kRefineThresholds); its share of the budget goes to the other leaves.
+    if (static_cast<double>(non_normal_count) > refine_threshold_ * static_cast<double>(budget - nb)) {
       const Triangle& t = mesh_.corners(top.level, top.face);
       if (non_normal[t[0]] || non_normal[t[1]] || non_normal[t[2]]) continue;
     }
@@ -1126,6 +1130,8 @@ void Remesher::run(std::vector<Vec3d>& positions, std::vector<char>& non_normal,
 Status RemeshOptions::validate() const {
   if (levels < 1 || levels > 12) return invalid_argument("remesh: levels " + std::to_string(levels) + " out of range [1, 12]");
   if (!(max_error >= 0) || max_error > 1) return invalid_argument("remesh: max-error out of range [0, 1]");
+  if (!(refine_fallback_threshold >= 0) || refine_fallback_threshold > 1)
+    return invalid_argument("remesh: refine-fallback-threshold out of range [0, 1]");
   return ok_status();
 }
 
@@ -1144,7 +1150,7 @@ std::size_t count_flipped_faces(const InputSurface& input, const TriangleMesh& r
 
 // One remesh with a given base size (0: the simplifier's default).
 Result<RemeshResult> remesh_with_base(const TriangleMesh& input, const CleanMesh& clean, const RemeshOptions& options,
-                                      std::size_t base_vertices, bool relax, double refine_cap) {
+                                      std::size_t base_vertices, bool relax, double refine_threshold) {
   auto start = std::chrono::steady_clock::now();
   SimplifyOptions simplify_options;
   simplify_options.target_vertices = base_vertices;
@@ -1167,7 +1173,7 @@ Result<RemeshResult> remesh_with_base(const TriangleMesh& input, const CleanMesh
   std::vector<Vec3d> positions;
   std::vector<char> non_normal;
   {
-    Remesher remesher(clean.mesh, domain, mesh, options, refine_cap);
+    Remesher remesher(clean.mesh, domain, mesh, options, refine_threshold);
     remesher.run(positions, non_normal, result.stats);
     result.stats.unfolded_vertices = remesher.unfolded_;
     if (std::getenv("NMC_REMESH_DEBUG"))
@@ -1228,10 +1234,15 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
       bool relax = true;
       std::size_t refine_non_normal = 0;  // before the untangling adds its own
     };
-    auto evaluate = [&](std::size_t target, bool relax, bool quiet, double refine_cap = kNoRefineCap) -> Result<Candidate> {
+    // `refine_threshold`: the refinement's fallback threshold (none given:
+    // options.refine_fallback_threshold).
+    auto evaluate = [&](std::size_t target, bool relax, bool quiet,
+                        std::optional<double> refine_threshold = std::nullopt) -> Result<Candidate> {
       RemeshOptions own = options;
       own.quiet = quiet;
-      NMC_ASSIGN_OR_RETURN(RemeshResult remeshed, remesh_with_base(input, clean, own, target, relax, refine_cap));
+      NMC_ASSIGN_OR_RETURN(RemeshResult remeshed,
+                           remesh_with_base(input, clean, own, target, relax,
+                                            refine_threshold.value_or(options.refine_fallback_threshold)));
       MetricOptions metric;
       metric.samples = kSelectionSamples;
       NMC_ASSIGN_OR_RETURN(ErrorReport error,
@@ -1412,32 +1423,34 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
       }
     }
     // Still turned over: the chosen candidate again with the refinement's
-    // non-normal vertices capped (kRefineCaps), which leaves the untangling
+    // fallback threshold (kRefineThresholds), which leaves the untangling
     // room in the budget; kept if it has fewer flipped faces and its
-    // pierced remesh is within kRefineCapRms of the uncapped one's.
-    // Each cap is tried on the chosen size relaxed as chosen, then the other
-    // way if the relaxation moved a vertex (horse, 1,100 base vertices, 3 %:
-    // relaxed 3 faces, unrelaxed 0); a cap above what the refinement reached
-    // changes nothing and is skipped.
+    // pierced remesh is within kRefineThresholdRms of the one without.
+    // Each threshold is tried on the chosen size relaxed as chosen, then the
+    // other way if the relaxation moved a vertex (horse, 1,100 base vertices,
+    // 3 %: relaxed 3 faces, unrelaxed 0); a threshold above what the
+    // refinement reached changes nothing and is skipped.
     if (remesh_choice && options.pierce && options.untangle && pool[chosen].result.stats.flipped_faces > 0) {
-      const double uncapped_rms = pool[chosen].rms;
+      const double plain_rms = pool[chosen].rms;
       const std::size_t target = pool[chosen].target;
       const bool relax = pool[chosen].relax, twin = pool[chosen].result.stats.base_relaxed || !relax;
       const double refined = static_cast<double>(pool[chosen].refine_non_normal);
       const double odd = static_cast<double>(pool[chosen].result.stats.vertices - pool[chosen].result.stats.base_vertices);
-      for (double cap : kRefineCaps)
+      for (double threshold : kRefineThresholds)
         for (int way = 0; way < (twin ? 2 : 1) && pool[chosen].result.stats.flipped_faces > 0; ++way) {
+          if (threshold >= options.refine_fallback_threshold) break;
           const bool r = way == 0 ? relax : !relax;
-          if (way == 0 && refined <= cap * odd) continue;
+          if (way == 0 && refined <= threshold * odd) continue;
           if (!options.quiet)
-            std::fprintf(stderr, "nmc: remesh: %zu flipped faces: base %zu%s again, non-normal vertices capped at %.0f%%\n",
-                         pool[chosen].result.stats.flipped_faces, target, r ? "" : " (not relaxed)", 100.0 * cap);
-          Result<Candidate> capped = evaluate(target, r, true, cap);
-          if (!capped.ok()) return capped.status();
-          if (capped->rms > kRefineCapRms * uncapped_rms) continue;
-          const double rms = finish(*capped);
-          if (capped->result.stats.flipped_faces < pool[chosen].result.stats.flipped_faces) {
-            pool[chosen] = std::move(capped).value();
+            std::fprintf(stderr,
+                         "nmc: remesh: %zu flipped faces: base %zu%s again, no splits around fallbacks past %.0f%%\n",
+                         pool[chosen].result.stats.flipped_faces, target, r ? "" : " (not relaxed)", 100.0 * threshold);
+          Result<Candidate> again = evaluate(target, r, true, threshold);
+          if (!again.ok()) return again.status();
+          if (again->rms > kRefineThresholdRms * plain_rms) continue;
+          const double rms = finish(*again);
+          if (again->result.stats.flipped_faces < pool[chosen].result.stats.flipped_faces) {
+            pool[chosen] = std::move(again).value();
             chosen_rms = rms;
           }
         }

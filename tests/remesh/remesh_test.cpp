@@ -342,6 +342,42 @@ TEST(NormalRemesh, NoisySphereStaysWithinTheErrorTarget) {
   EXPECT_LE(e.max, 1.5 * options.max_error * referenced_bounding_box(input).diagonal());
 }
 
+// The refinement's fallback threshold (RemeshOptions::
+// refine_fallback_threshold). An icosphere pushed onto the cube's surface has
+// sharp edges where pierced lines miss their diamonds, and the vertices
+// placed there fall back (as on fandisk). Without the threshold, more than
+// 3 % of the odd vertices are non-normal (the premise). Past a threshold of
+// 2 %, the faces around fallbacks stay leaves: the same vertex budget (to
+// 12 vertices, one split's closure) goes elsewhere, with less than 0.6
+// times the fallbacks (measured 2026-12-21: 616 -> 288 of 3,780 odd
+// vertices; thresholds 1 / 3 / 5 %: 377 / 315 / 371; the remesh 71.20 ->
+// 66.92 dB, the price of leaving the edges coarser).
+TEST(NormalRemesh, FallbackThresholdSpendsTheBudgetAwayFromFallbacks) {
+  TriangleMesh input = make_icosphere(4);
+  for (Vec3d& p : input.positions) p = p / std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+  RemeshOptions options;
+  options.base_vertices = 40;
+  options.fit = false;  // the flags as the refinement leaves them
+  options.untangle = false;
+  auto odd = [](const RemeshStats& s) { return static_cast<double>(s.vertices - s.base_vertices); };
+  Result<RemeshResult> free = normal_remesh(input, options);
+  ASSERT_TRUE(free.ok()) << free.status().message();
+  const double psnr_free =
+      measure_error(input, free->surface->mesh.extract(free->surface->positions), {}).value().psnr_db();
+  EXPECT_GT(static_cast<double>(free->stats.non_normal), 0.03 * odd(free->stats));
+  options.refine_fallback_threshold = 0.02;
+  Result<RemeshResult> r = normal_remesh(input, options);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  const double psnr = measure_error(input, r->surface->mesh.extract(r->surface->positions), {}).value().psnr_db();
+  std::printf("non-normal %zu of %.0f (without the threshold %zu of %.0f), %.2f dB (%.2f)\n", r->stats.non_normal,
+              odd(r->stats), free->stats.non_normal, odd(free->stats), psnr, psnr_free);
+  EXPECT_LT(static_cast<double>(r->stats.non_normal), 0.6 * static_cast<double>(free->stats.non_normal));
+  EXPECT_NEAR(static_cast<double>(r->stats.vertices), static_cast<double>(free->stats.vertices), 12);
+  RemeshOptions bad = options;
+  bad.refine_fallback_threshold = 1.5;
+  EXPECT_FALSE(normal_remesh(input, bad).ok());
+}
+
 // Undirected boundary edges (used by one triangle) of a mesh.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary_edges(const TriangleMesh& mesh) {
   std::map<std::pair<std::uint32_t, std::uint32_t>, int> count;
