@@ -17,6 +17,7 @@
 #include "coding/container_writer.h"
 #include "coding/edge_tree.h"
 #include "coding/zerotree_encoder.h"
+#include "mesh/edge_key.h"
 #include "wavelet/wavelet.h"
 
 namespace nmc {
@@ -30,8 +31,6 @@ Status EncodeOptions::validate() const {
 
 namespace detail {
 namespace {
-
-std::uint64_t key2(std::uint32_t a, std::uint32_t b) { return (std::uint64_t{a} << 32) | b; }
 
 // Header bbox: float min rounded down, float size rounded up, so that every
 // scale point lies inside.
@@ -147,7 +146,7 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
   std::unordered_map<std::uint64_t, EdgeRef> own_edges;
   for (std::uint32_t f = 0; f < mesh.num_faces(0); ++f)
     for (int k = 0; k < 3; ++k)
-      own_edges[key2(mesh.corners(0, f)[static_cast<std::size_t>(k)], mesh.corners(0, f)[static_cast<std::size_t>((k + 1) % 3)])] =
+      own_edges[directed_edge_key(mesh.corners(0, f)[static_cast<std::size_t>(k)], mesh.corners(0, f)[static_cast<std::size_t>((k + 1) % 3)])] =
           {f, static_cast<std::uint8_t>(k)};
   EncoderTree tree;
   struct Pending {
@@ -177,8 +176,8 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
     const Triangle& t = decoded_base->corners(0, root_edges[r].face);
     const std::uint32_t a = own_of[t[root_edges[r].k]], b = own_of[t[(root_edges[r].k + 1) % 3]];
     TreeEdge te;
-    if (auto it = own_edges.find(key2(a, b)); it != own_edges.end()) te = {it->second, false};
-    else if (auto jt = own_edges.find(key2(b, a)); jt != own_edges.end()) te = {jt->second, true};
+    if (auto it = own_edges.find(directed_edge_key(a, b)); it != own_edges.end()) te = {it->second, false};
+    else if (auto jt = own_edges.find(directed_edge_key(b, a)); jt != own_edges.end()) te = {jt->second, true};
     else return internal_error("encode: base edge not found");
     const std::uint32_t v = tree_vertex(mesh, 0, te);
     if (v == kNoIndex) continue;

@@ -10,10 +10,10 @@
 
 #include "coding/arith_decoder.h"
 #include "coding/connectivity_shared.h"
+#include "mesh/edge_key.h"
 
 namespace nmc::detail {
 namespace {
-std::uint64_t key(std::uint32_t a, std::uint32_t b) { return (std::uint64_t{a} << 32) | b; }
 Status corrupt(const std::string& m) { return {StatusCode::CorruptStream, "base connectivity: " + m}; }
 }  // namespace
 
@@ -46,7 +46,7 @@ Result<TriangleMesh> decode_connectivity(std::span<const std::uint8_t> bytes, st
   auto add_face = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) -> Status {
     if (decoded.size() >= max_faces) return where("more faces than declared");
     if (a == b || b == c || c == a) return where("a face repeats a vertex");
-    for (std::uint64_t k : {key(a, b), key(b, c), key(c, a)})
+    for (std::uint64_t k : {directed_edge_key(a, b), directed_edge_key(b, c), directed_edge_key(c, a)})
       if (!used.insert(k).second) return where("an edge is used twice in one direction");
     decoded.push_back({a, b, c});
     return ok_status();

@@ -9,10 +9,10 @@
 
 #include "coding/arith_encoder.h"
 #include "coding/connectivity_shared.h"
+#include "mesh/edge_key.h"
 
 namespace nmc::detail {
 namespace {
-std::uint64_t key(std::uint32_t a, std::uint32_t b) { return (std::uint64_t{a} << 32) | b; }
 constexpr std::uint32_t kNone = 0xffffffffu;
 }  // namespace
 
@@ -25,11 +25,11 @@ Result<EncodedConnectivity> encode_connectivity(const TriangleMesh& base) {
   std::unordered_map<std::uint64_t, std::uint32_t> face_of;  // directed half-edge -> face
   face_of.reserve(faces.size() * 4);
   for (std::uint32_t f = 0; f < faces.size(); ++f)
-    for (int k = 0; k < 3; ++k) face_of[key(faces[f][k], faces[f][(k + 1) % 3])] = f;
+    for (int k = 0; k < 3; ++k) face_of[directed_edge_key(faces[f][k], faces[f][(k + 1) % 3])] = f;
   std::vector<std::uint32_t> boundary_next(nv, kNone);  // boundary half-edge x->y: next[x] = y
   for (const Triangle& t : base.triangles)
     for (int k = 0; k < 3; ++k)
-      if (!face_of.count(key(t[(k + 1) % 3], t[k]))) boundary_next[t[k]] = t[(k + 1) % 3];
+      if (!face_of.count(directed_edge_key(t[(k + 1) % 3], t[k]))) boundary_next[t[k]] = t[(k + 1) % 3];
   std::uint32_t total_vertices = nv;
   std::vector<bool> is_dummy(nv, false);
   for (std::uint32_t start = 0; start < nv; ++start) {
@@ -45,7 +45,7 @@ Result<EncodedConnectivity> encode_connectivity(const TriangleMesh& base) {
     } while (x != start && boundary_next[x] != kNone);
   }
   for (std::uint32_t f = static_cast<std::uint32_t>(base.triangles.size()); f < faces.size(); ++f)
-    for (int k = 0; k < 3; ++k) face_of[key(faces[f][k], faces[f][(k + 1) % 3])] = f;
+    for (int k = 0; k < 3; ++k) face_of[directed_edge_key(faces[f][k], faces[f][(k + 1) % 3])] = f;
 
   ArithEncoder coder;
   BitModel more_model, dummy_model;
@@ -79,7 +79,7 @@ Result<EncodedConnectivity> encode_connectivity(const TriangleMesh& base) {
       if (!boundary.alive(g)) continue;
       const std::uint32_t da = boundary.at(g).from, db = boundary.at(g).to;
       const std::uint32_t oa = own[da], ob = own[db];
-      auto it = face_of.find(key(ob, oa));
+      auto it = face_of.find(directed_edge_key(ob, oa));
       if (it == face_of.end()) return internal_error("connectivity: open edge in the closed mesh");
       const std::uint32_t f = it->second;
       const Triangle& t = faces[f];
@@ -115,7 +115,7 @@ Result<EncodedConnectivity> encode_connectivity(const TriangleMesh& base) {
         // decoded face Y; its outgoing half-edge c->a' is where a->c continues.
         std::uint32_t from = oa, o = kNone;
         for (std::size_t guard = 0; guard <= faces.size(); ++guard) {
-          auto y = face_of.find(key(oc, from));
+          auto y = face_of.find(directed_edge_key(oc, from));
           if (y == face_of.end()) return internal_error("connectivity: open fan");
           if (decoded_face[y->second]) {
             o = boundary.find(dc, dec[from]);

@@ -4,10 +4,9 @@
 
 #include <algorithm>
 
+#include "mesh/edge_key.h"
+
 namespace nmc::detail {
-namespace {
-std::uint64_t key(std::uint32_t a, std::uint32_t b) { return (std::uint64_t{a} << 32) | b; }
-}  // namespace
 
 ActiveBoundary::ActiveBoundary(std::size_t vertex_hint) {
   edges_.reserve(vertex_hint * 6);
@@ -17,7 +16,7 @@ ActiveBoundary::ActiveBoundary(std::size_t vertex_hint) {
 std::uint32_t ActiveBoundary::create(std::uint32_t from, std::uint32_t to) {
   const auto id = static_cast<std::uint32_t>(edges_.size());
   edges_.push_back({from, to, id, id, true});
-  live_[key(from, to)] = id;
+  live_[directed_edge_key(from, to)] = id;
   if (out_of_.size() <= from) out_of_.resize(std::size_t{from} + 1);
   out_of_[from].push_back(id);
   return id;
@@ -26,13 +25,13 @@ std::uint32_t ActiveBoundary::create(std::uint32_t from, std::uint32_t to) {
 void ActiveBoundary::kill(std::uint32_t h) {
   HalfEdge& e = edges_[h];
   e.alive = false;
-  live_.erase(key(e.from, e.to));
+  live_.erase(directed_edge_key(e.from, e.to));
   std::vector<std::uint32_t>& out = out_of_[e.from];
   out.erase(std::find(out.begin(), out.end(), h));
 }
 
 std::uint32_t ActiveBoundary::find(std::uint32_t from, std::uint32_t to) const {
-  auto it = live_.find(key(from, to));
+  auto it = live_.find(directed_edge_key(from, to));
   return it == live_.end() ? 0xffffffffu : it->second;
 }
 

@@ -6,6 +6,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "mesh/edge_key.h"
 #include "nmc/mesh.h"
 
 namespace nmc {
@@ -30,11 +31,6 @@ class DisjointSets {
  private:
   std::vector<std::uint32_t> parent_;
 };
-
-std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
-  if (a > b) std::swap(a, b);
-  return (std::uint64_t{a} << 32) | b;
-}
 
 // Per undirected edge: how many faces use it, and how many use it a→b with
 // a < b (the rest use it b→a).
@@ -97,7 +93,7 @@ MeshInfo compute_mesh_info(const TriangleMesh& mesh) {
     for (int k = 0; k < 3; ++k) {
       std::uint32_t u = t[k], v = t[(k + 1) % 3];
       if (u == v) continue;  // a repeated index is not an edge
-      EdgeUse& use = edges[edge_key(u, v)];
+      EdgeUse& use = edges[undirected_edge_key(u, v)];
       ++use.faces;
       if (u < v) ++use.forward;
     }
@@ -180,7 +176,7 @@ MeshInfo compute_mesh_info(const TriangleMesh& mesh) {
         const Triangle& t = mesh.triangles[corner_face[begin + i]];
         for (std::uint32_t w : t) {
           if (w == v) continue;
-          auto it = edges.find(edge_key(static_cast<std::uint32_t>(v), w));
+          auto it = edges.find(undirected_edge_key(static_cast<std::uint32_t>(v), w));
           if (it == edges.end() || it->second.faces != 2) continue;  // only manifold edges join
           auto [pos, inserted] = first_face_by_neighbour.emplace(w, i);
           if (!inserted) {

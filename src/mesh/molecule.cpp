@@ -18,6 +18,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "mesh/edge_key.h"
 #include "nmc/generate.h"
 
 namespace nmc {
@@ -141,7 +142,7 @@ Result<TriangleMesh> generate_molecule(const MoleculeOptions& options) {
   TriangleMesh mesh;
   std::unordered_map<std::uint64_t, std::uint32_t> vertex_on_edge;
   auto crossing = [&](std::uint32_t a, std::uint32_t b) {
-    std::uint64_t key = (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
+    std::uint64_t key = undirected_edge_key(a, b);
     auto it = vertex_on_edge.find(key);
     if (it != vertex_on_edge.end()) return it->second;
     if (a > b) std::swap(a, b);  // the same edge always gives the same point

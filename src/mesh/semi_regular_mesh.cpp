@@ -10,10 +10,10 @@
 #include <unordered_map>
 #include <utility>
 
+#include "mesh/edge_key.h"
+
 namespace nmc {
 namespace {
-
-std::uint64_t directed_key(std::uint32_t a, std::uint32_t b) { return (std::uint64_t{a} << 32) | b; }
 
 inline int next(int k) { return k == 2 ? 0 : k + 1; }
 inline int prev(int k) { return k == 0 ? 2 : k - 1; }
@@ -40,7 +40,7 @@ Result<SemiRegularMesh> SemiRegularMesh::from_base(const TriangleMesh& base) {
       if (t[k] >= nv) return invalid_mesh("base face " + std::to_string(f) + ": index out of range");
       if (t[k] == t[next(k)])
         return invalid_mesh("base face " + std::to_string(f) + " repeats vertex " + std::to_string(t[k]));
-      auto [it, inserted] = halfedge.emplace(directed_key(t[k], t[next(k)]), f * 3 + static_cast<std::uint32_t>(k));
+      auto [it, inserted] = halfedge.emplace(directed_edge_key(t[k], t[next(k)]), f * 3 + static_cast<std::uint32_t>(k));
       if (!inserted)
         return invalid_mesh("base mesh: edge (" + std::to_string(t[k]) + ", " + std::to_string(t[next(k)]) +
                             ") is used twice in the same direction (non-manifold or inconsistently oriented)");
@@ -50,7 +50,7 @@ Result<SemiRegularMesh> SemiRegularMesh::from_base(const TriangleMesh& base) {
   for (std::uint32_t f = 0; f < nf; ++f) {
     const Triangle& t = base.triangles[f];
     for (int k = 0; k < 3; ++k) {
-      auto it = halfedge.find(directed_key(t[next(k)], t[k]));
+      auto it = halfedge.find(directed_edge_key(t[next(k)], t[k]));
       if (it != halfedge.end()) {
         level0.twins[f][k] = (it->second / 3) << 2 | (it->second % 3);
         ++edge_count[t[k]];  // each interior edge counted once per endpoint over the two faces

@@ -13,12 +13,10 @@
 #include <unordered_set>
 #include <utility>
 
+#include "mesh/edge_key.h"
+
 namespace nmc {
 namespace {
-
-std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
-  return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
-}
 
 // Barycentric coordinates of p (projected on the triangle's plane) in abc,
 // clamped to the triangle; nullopt if abc has no area.
@@ -48,7 +46,7 @@ std::vector<std::array<std::uint32_t, 3>> triangle_neighbours(const TriangleMesh
   for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t)
     for (std::uint32_t k = 0; k < 3; ++k) {
       const Triangle& tri = mesh.triangles[t];
-      auto [it, inserted] = edges.try_emplace(edge_key(tri[k], tri[(k + 1) % 3]), Seen{t, k, kNoIndex, 0, 1});
+      auto [it, inserted] = edges.try_emplace(undirected_edge_key(tri[k], tri[(k + 1) % 3]), Seen{t, k, kNoIndex, 0, 1});
       if (inserted) continue;
       if (++it->second.count == 2) {
         it->second.second_t = t;
@@ -272,7 +270,7 @@ std::optional<InputPatch> InputPatch::grow(const TriangleMesh& input,
   patch.vertices_.erase(std::unique(patch.vertices_.begin(), patch.vertices_.end()), patch.vertices_.end());
   std::unordered_set<std::uint64_t> edges;
   for (std::uint32_t t : tris)
-    for (int k = 0; k < 3; ++k) edges.insert(edge_key(input.triangles[t][k], input.triangles[t][(k + 1) % 3]));
+    for (int k = 0; k < 3; ++k) edges.insert(undirected_edge_key(input.triangles[t][k], input.triangles[t][(k + 1) % 3]));
   const auto chi = static_cast<long long>(patch.vertices_.size()) - static_cast<long long>(edges.size()) +
                    static_cast<long long>(tris.size());
   if (chi != 1) return std::nullopt;
@@ -398,13 +396,12 @@ std::optional<std::vector<PlanePoint>> tutte_embedding(std::size_t n, std::span<
   // degenerate weight falls back to uniform.
   std::unordered_map<std::uint64_t, double> weight;  // key: x << 32 | y
   std::vector<char> uniform(n, positions.empty() ? 1 : 0);
-  auto directed = [](std::uint32_t x, std::uint32_t y) { return (static_cast<std::uint64_t>(x) << 32) | y; };
   for (const Triangle& t : triangles)
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t x = t[k], y = t[(k + 1) % 3], z = t[(k + 2) % 3];
       if (positions.empty()) {
-        weight[directed(x, y)] = 1.0;
-        weight[directed(y, x)] = 1.0;
+        weight[directed_edge_key(x, y)] = 1.0;
+        weight[directed_edge_key(y, x)] = 1.0;
         continue;
       }
       const Vec3d e1 = positions[y] - positions[x], e2 = positions[z] - positions[x];
@@ -412,8 +409,8 @@ std::optional<std::vector<PlanePoint>> tutte_embedding(std::size_t n, std::span<
       const double angle = std::atan2(norm(cross(e1, e2)), dot(e1, e2));
       const double half = std::tan(0.5 * angle);
       if (!(l1 > 0) || !(l2 > 0) || !(half > 0) || !std::isfinite(half)) uniform[x] = 1;
-      weight[directed(x, y)] += l1 > 0 ? half / l1 : 0.0;
-      weight[directed(x, z)] += l2 > 0 ? half / l2 : 0.0;
+      weight[directed_edge_key(x, y)] += l1 > 0 ? half / l1 : 0.0;
+      weight[directed_edge_key(x, z)] += l2 > 0 ? half / l2 : 0.0;
     }
   std::vector<std::uint64_t> keys;
   keys.reserve(weight.size());

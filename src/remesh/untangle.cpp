@@ -15,6 +15,7 @@
 #include <span>
 #include <utility>
 
+#include "mesh/edge_key.h"
 #include "remesh/kernel_point.h"
 #include "remesh/patch_flatten.h"
 #include "wavelet/stencil.h"
@@ -604,7 +605,7 @@ class Untangler {
       for (const Triangle& t : region)
         for (int k = 0; k < 3; ++k) {
           const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-          edges.push_back((static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b));
+          edges.push_back(undirected_edge_key(a, b));
         }
       std::sort(edges.begin(), edges.end());
       std::vector<int> boundary_edges(vertices.size(), 0);
