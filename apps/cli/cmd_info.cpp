@@ -16,7 +16,17 @@ namespace nmc::cli {
 namespace {
 
 const char* transform_name(CodecTransform t) {
-  return t == CodecTransform::Loop ? "loop" : t == CodecTransform::LoopUnlifted ? "loop-unlifted" : "butterfly";
+  switch (t) {
+    case CodecTransform::Loop:
+      return "loop";
+    case CodecTransform::LoopQuarter:
+      return "loop-quarter";
+    case CodecTransform::LoopUnlifted:
+      return "loop-unlifted";
+    case CodecTransform::Butterfly:
+      break;
+  }
+  return "butterfly";
 }
 
 struct InfoArgs {

@@ -23,11 +23,13 @@ namespace nmc {
 
 struct SemiRegularSurface;  // mesh/nrm_format.h
 
-// The header's transform byte. Loop is the lifted Loop wavelet (what
-// `--transform loop` writes since 2026-12-17); LoopUnlifted the Loop wavelet
-// without the lifting update (streams written before; still decoded, and
-// written on request for comparisons).
-enum class CodecTransform : std::uint8_t { Butterfly = 0, LoopUnlifted = 1, Loop = 2 };
+// The header's transform byte. Loop is the lifted Loop wavelet with the
+// update factor 3/16 (what `--transform loop` writes since 2026-12-21);
+// LoopQuarter the same with 1/4 (written from 2026-12-17 to 12-21);
+// LoopUnlifted the Loop wavelet without the lifting update (streams written
+// before). The older two are still decoded, and written on request for
+// comparisons.
+enum class CodecTransform : std::uint8_t { Butterfly = 0, LoopUnlifted = 1, LoopQuarter = 2, Loop = 3 };
 
 struct EncodeOptions {
   CodecTransform transform = CodecTransform::Butterfly;

@@ -18,6 +18,8 @@ inline WaveletTransform wavelet_transform(CodecTransform transform) {
   switch (transform) {
     case CodecTransform::Loop:
       return WaveletTransform::Loop;
+    case CodecTransform::LoopQuarter:
+      return WaveletTransform::LoopQuarter;
     case CodecTransform::LoopUnlifted:
       return WaveletTransform::LoopUnlifted;
     case CodecTransform::Butterfly:

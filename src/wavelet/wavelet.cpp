@@ -44,7 +44,7 @@ void inverse_level_in_place(const SemiRegularMesh& mesh, int level, WaveletTrans
   const std::size_t v_end = offsets[static_cast<std::size_t>(level) + 1];
   std::vector<Vec3d> loop_coarse;
   std::span<const Vec3d> coarse(data.data(), v_begin);
-  if (transform == WaveletTransform::Loop) {
+  if (loop_update_factor(transform) > 0) {
     // Lifted (wavelet.h): world details in the frames of the level's points
     // C, then C' = C − update, then Loop's rules on C'.
     loop_coarse.assign(data.begin(), data.begin() + static_cast<std::ptrdiff_t>(v_begin));
@@ -53,7 +53,7 @@ void inverse_level_in_place(const SemiRegularMesh& mesh, int level, WaveletTrans
       world[m - v_begin] =
           local_frame(mesh, level, mesh.parent_edge(static_cast<std::uint32_t>(m)), std::span<const Vec3d>(loop_coarse))
               .to_global(data[m]);
-    detail::loop_update(mesh, level, v_begin, v_end, world, -kLoopUpdate, loop_coarse);
+    detail::loop_update(mesh, level, v_begin, v_end, world, -loop_update_factor(transform), loop_coarse);
     coarse = loop_coarse;
     loop_even_in_place(mesh, level, v_begin, coarse, data, scratch);
     for (std::size_t m = v_begin; m < v_end; ++m)

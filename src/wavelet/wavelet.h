@@ -22,13 +22,14 @@
 // the others follow Loop's even rule, whose full ring the restriction
 // guarantees.
 //
-// Lifted Loop, level j -> j+1 (synthesis), with C the level-j points:
+// Lifted Loop, level j -> j+1 (synthesis), with C the level-j points and u
+// the transform's update factor (loop_update_factor):
 //   w_m = frame_m(C).to_global(detail_m)            every odd vertex m
-//   C'  = C − kLoopUpdate · Σ_m w_m at both ends a, b of m's parent edge
+//   C'  = C − u · Σ_m w_m at both ends a, b of m's parent edge
 //   even v: Loop's even rule on C' (identity where v is no corner of a split face)
 //   odd m:  Loop's odd rule on C' + w_m
 // The analysis solves A·C' = fine_even, takes w_m = fine_m − odd rule(C'),
-// then C = C' + kLoopUpdate · Σ w_m, and detail_m = frame_m(C).to_local(w_m).
+// then C = C' + u · Σ w_m, and detail_m = frame_m(C).to_local(w_m).
 // Frames come from C, which a decoder holds before the level's details.
 #pragma once
 
@@ -42,16 +43,18 @@
 
 namespace nmc {
 
-// Loop is the lifted Loop wavelet (below); LoopUnlifted the same without
-// the lifting update (the .nmc transform 1 of streams written before
-// 2026-12-17, still decoded).
-enum class WaveletTransform { Butterfly, Loop, LoopUnlifted };
+// Loop is the lifted Loop wavelet (below) with the update factor 3/16 (the
+// .nmc transform 3, since 2026-12-21); LoopQuarter the same with 1/4
+// (transform 2, streams of 2026-12-17 to 12-21); LoopUnlifted the same
+// without the lifting update (transform 1, streams written before
+// 2026-12-17). All three are still decoded.
+enum class WaveletTransform { Butterfly, Loop, LoopUnlifted, LoopQuarter };
 
 inline bool is_loop(WaveletTransform t) { return t != WaveletTransform::Butterfly; }
 
 // Lifting update of the Loop wavelet: after the analysis of level j, both
-// endpoints of each odd vertex's parent edge move by kLoopUpdate times its
-// detail (in world coordinates); the synthesis first takes that back. Why:
+// endpoints of each odd vertex's parent edge move by the update factor times
+// its detail (in world coordinates); the synthesis first takes that back. Why:
 // without it, a Loop wavelet is the fine hat function alone, whose mean is
 // not zero, so the exact analysis (A·coarse = fine_even) leaves the coarse
 // control points to carry the whole surface: they overshoot it wherever the
@@ -63,8 +66,26 @@ inline bool is_loop(WaveletTransform t) { return t != WaveletTransform::Butterfl
 // 26.0 / 40.8 / 52.3 / 61.5 dB; 1/16: 30.7 / 44.9 / 53.6 / 62.6; 1/8: 35.8 /
 // 47.8 / 55.0 / 63.8; 3/16: 40.4 / 49.3 / 56.2 / 65.0; 1/4: 42.3 / 49.8 /
 // 56.6 / 65.7; 5/16: 41.2 / 48.7 / 56.1 / 65.8; 3/8: 39.5 / 46.9 / 54.9 /
-// 65.2 (Butterfly: 44.0 / 48.3 / 54.3 / 62.3).
-inline constexpr double kLoopUpdate = 0.25;
+// 65.2 (Butterfly: 44.0 / 48.3 / 54.3 / 62.3). 1/4 was the factor of
+// transform 2. On the whole codec, measured on the coding remeshes
+// (2026-12-21, PSNR dB; dinosaur at 549 / 1,225 / 3,037 / 7,000 / 18,111
+// bytes, venus and horse at 0.5 / 1 / 2 / 4 / 8 bpv), 3/16 is better:
+//   dinosaur 1/4:  48.28 / 54.32 / 61.84 / 68.62 / 74.38
+//            3/16: 48.76 / 54.93 / 62.25 / 69.03 / 74.40
+//   venus    1/4:  64.52 / 70.40 / 75.95 / 80.80 / 84.71
+//            3/16: 64.73 / 70.71 / 76.06 / 80.78 / 84.86
+//   horse    1/4:  66.00 / 72.72 / 78.51 / 82.45 / 85.65
+//            3/16: 66.72 / 73.00 / 78.80 / 82.62 / 85.67
+// and on the dinosaur 1/8, 5/32, 11/64, 13/64 and 5/16 are below 3/16 at
+// three points or more (5/16: 47.26 / 53.50 / 61.05 / 68.13 / 74.22);
+// scaling each endpoint's share by 6 / valence moved it by ±0.1 dB.
+inline constexpr double kLoopUpdate = 0.1875;
+inline constexpr double kLoopQuarterUpdate = 0.25;
+
+// The lifting update factor of a transform (0: not lifted).
+inline double loop_update_factor(WaveletTransform t) {
+  return t == WaveletTransform::Loop ? kLoopUpdate : t == WaveletTransform::LoopQuarter ? kLoopQuarterUpdate : 0.0;
+}
 
 struct WaveletCoefficients {
   std::vector<Vec3d> scale;    // V_0 points

@@ -65,14 +65,14 @@ Result<WaveletCoefficients> forward_transform(const SemiRegularMesh& mesh, std::
       for (Eigen::Index v = 0; v < n; ++v)
         coarse[static_cast<std::size_t>(v)] = {x(v, 0), x(v, 1), x(v, 2)};
     }
-    if (transform == WaveletTransform::Loop) {
+    if (loop_update_factor(transform) > 0) {
       // Lifted (wavelet.h): coarse is C' here; world details against it,
       // then the update gives C, whose frames the details are written in.
       std::vector<Vec3d> world(v_end - v_begin);
       for (std::size_t m = v_begin; m < v_end; ++m)
         world[m - v_begin] =
             fine[m] - detail::predict(mesh, level, mesh.parent_edge(static_cast<std::uint32_t>(m)), transform, coarse, scratch);
-      detail::loop_update(mesh, level, v_begin, v_end, world, kLoopUpdate, coarse);
+      detail::loop_update(mesh, level, v_begin, v_end, world, loop_update_factor(transform), coarse);
       for (std::size_t m = v_begin; m < v_end; ++m)
         out.details[m - base] =
             local_frame(mesh, level, mesh.parent_edge(static_cast<std::uint32_t>(m)), std::span<const Vec3d>(coarse))
@@ -130,16 +130,17 @@ Result<std::vector<Vec3d>> closed_loop_details(const SemiRegularMesh& mesh, std:
   for (int level = 0; level < mesh.depth(); ++level) {
     const std::size_t v_begin = offsets[static_cast<std::size_t>(level)];
     const std::size_t v_end = offsets[static_cast<std::size_t>(level) + 1];
-    if (transform == WaveletTransform::Loop) {
+    if (loop_update_factor(transform) > 0) {
       // Lifted: the open-loop details (world coordinates), written in the
       // frames of the decoder's own level-j points. Aiming them at their
       // exact targets from the decoder's C' (= its points minus the update
       // of its quantized details) does not work: the details and C' depend
       // on each other, and the update's factor on a constant correction is
-      // kLoopUpdate × valence = 1.5, so a correction grows instead of
-      // settling (measured: the per-vertex error of the closed-loop test
-      // 0.0086 against 0.0051 with the frames alone; open loop 0.0065). The
-      // dinosaur's rate-distortion curve is the same to 0.01 dB either way.
+      // the update factor × valence (1.5 for 1/4, 1.125 for 3/16), above 1,
+      // so a correction grows instead of settling (measured with 1/4: the
+      // per-vertex error of the closed-loop test 0.0086 against 0.0051 with
+      // the frames alone; open loop 0.0065). The dinosaur's rate-distortion
+      // curve is the same to 0.01 dB either way.
       std::vector<Frame> frames(v_end - v_begin);
       std::vector<Vec3d> world(v_end - v_begin);
       for (std::size_t m = v_begin; m < v_end; ++m) {

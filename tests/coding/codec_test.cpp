@@ -121,7 +121,7 @@ TEST(Codec, TangentWeightingIsFlaggedAndHalvesTheTangentialPrecision) {
   const StreamInfo wi = inspect(weighted.bytes).value(), pi = inspect(plain.bytes).value();
   EXPECT_TRUE(wi.tangent_weighting);
   EXPECT_FALSE(pi.tangent_weighting);
-  EXPECT_EQ(wi.version_minor, 2);
+  EXPECT_EQ(wi.version_minor, 3);
   EXPECT_EQ(weighted.bytes[9] & 4, 4);
   EXPECT_EQ(plain.bytes[9] & 4, 0);
   std::printf("bytes: weighted %zu, plain %zu\n", weighted.bytes.size(), plain.bytes.size());

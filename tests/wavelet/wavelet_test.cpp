@@ -38,9 +38,19 @@ std::map<std::uint32_t, double> as_map(const Stencil& s) {
 }
 
 constexpr WaveletTransform kTransforms[] = {WaveletTransform::Butterfly, WaveletTransform::Loop,
-                                            WaveletTransform::LoopUnlifted};
+                                            WaveletTransform::LoopUnlifted, WaveletTransform::LoopQuarter};
 const char* name(WaveletTransform t) {
-  return t == WaveletTransform::Butterfly ? "butterfly" : t == WaveletTransform::Loop ? "loop" : "loop-unlifted";
+  switch (t) {
+    case WaveletTransform::Loop:
+      return "loop";
+    case WaveletTransform::LoopQuarter:
+      return "loop-quarter";
+    case WaveletTransform::LoopUnlifted:
+      return "loop-unlifted";
+    case WaveletTransform::Butterfly:
+      break;
+  }
+  return "butterfly";
 }
 
 // ≤ 1e-12·diag: double round-off of a few dozen stencil applications per
@@ -73,6 +83,10 @@ TEST(Wavelet, LoopPerfectReconstructionEveryFamily) { check_perfect_reconstructi
 // three levels suffice (the five-level run took 13 s under ASan).
 TEST(Wavelet, UnliftedLoopPerfectReconstructionEveryFamily) {
   check_perfect_reconstruction(WaveletTransform::LoopUnlifted, 3);
+}
+// The same for the update factor 1/4 (transform 2, still decoded).
+TEST(Wavelet, QuarterUpdateLoopPerfectReconstructionEveryFamily) {
+  check_perfect_reconstruction(WaveletTransform::LoopQuarter, 3);
 }
 
 // On a regular patch: the 8-point rule, by hand.
@@ -209,7 +223,8 @@ TEST(Wavelet, DetailsDecayOnTheSphere) {
       for (std::size_t v = offsets[j]; v < offsets[j + 1]; ++v) m = std::max(m, norm(c.details[v - offsets[0]]));
       level_max.push_back(m);
     }
-    ASSERT_GT(level_max[0], 0.01);  // icosahedron to sphere: a real signal
+    ASSERT_EQ(level_max.size(), 5u);
+    ASSERT_GT(level_max.front(), 0.01);  // icosahedron to sphere: a real signal
     for (std::size_t j = 1; j < level_max.size(); ++j)
       EXPECT_LE(level_max[j], 0.5 * level_max[j - 1]) << name(t) << " level " << j;
   }
@@ -335,7 +350,7 @@ TEST(Wavelet, ClosedLoopDetailsBoundTheErrorPerVertex) {
       worst_closed = std::max(worst_closed, norm(yc[v] - x[v]));
       worst_open = std::max(worst_open, norm(yo[v] - x[v]));
     }
-    if (t == WaveletTransform::Loop) {
+    if (loop_update_factor(t) > 0) {
       // Lifted Loop: only the frames are the decoder's (wavelet_forward.cpp
       // says why), and the update spreads each detail's rounding to the
       // even points around it. Measured: closed 0.0051, open 0.0065 (a
