@@ -355,12 +355,15 @@ TEST(Codec, DISABLED_WriteDecodeFuzzCorpus) {
       {"grid_boundary_loop.nmc", make_plane_grid(2), 3, 0.5, CodecTransform::LoopUnlifted, 6},
       // The two Loop streams above were written before the lifted Loop
       // (transform 1, now LoopUnlifted); these are the same with transform 2.
-      {"torus_loop_lifted.nmc", make_torus(6, 3), 2, 1.0, CodecTransform::Loop, 8},
-      {"grid_boundary_loop_lifted.nmc", make_plane_grid(2), 3, 0.5, CodecTransform::Loop, 6},
+      {"torus_loop_lifted.nmc", make_torus(6, 3), 2, 1.0, CodecTransform::LoopQuarter, 8},
+      {"grid_boundary_loop_lifted.nmc", make_plane_grid(2), 3, 0.5, CodecTransform::LoopQuarter, 6},
       // Format 1.2: tangent weighting (flag bit 2). The streams above were
       // written without it (1.0 and 1.1 encoders).
       {"ico_butterfly_tangent.nmc", make_icosahedron(), 2, 0.5, CodecTransform::Butterfly, 8, true},
-      {"torus_loop_lifted_tangent.nmc", make_torus(6, 3), 2, 1.0, CodecTransform::Loop, 8, true},
+      {"torus_loop_lifted_tangent.nmc", make_torus(6, 3), 2, 1.0, CodecTransform::LoopQuarter, 8, true},
+      // Format 1.3: transform 3 (the update factor 3/16).
+      {"torus_loop_3.nmc", make_torus(6, 3), 2, 1.0, CodecTransform::Loop, 8, true},
+      {"grid_boundary_loop_3.nmc", make_plane_grid(2), 3, 0.5, CodecTransform::Loop, 6, true},
   };
   for (const Item& item : items) {
     SemiRegularSurface s = displaced_surface(item.base, item.levels, item.fraction, 0.05, 3);
