@@ -61,7 +61,7 @@ enum class BaseChoice : std::uint8_t {
   // thresholds of 5 %, then 3 % (refine_fallback_threshold: past it, faces
   // with a non-normal corner are no longer split, which leaves the
   // untangling budget), relaxed as chosen and the other way, kept if it has
-  // fewer and stays within 3 dB.
+  // fewer and stays within 3 dB (with piercing and untangling on).
   Remesh,
 };
 

@@ -53,7 +53,7 @@ Result<Reconstruction> reconstruct_stream(const NmcHeader& header, const Triangl
   base.positions = std::move(base_positions);
   ReconstructionInput in;
   in.base = &base;
-  in.transform = wavelet_transform(static_cast<CodecTransform>(header.transform));  // checked: 0, 1 or 2
+  in.transform = wavelet_transform(static_cast<CodecTransform>(header.transform));  // checked: 0 to 3
   in.nodes = std::move(values);
   const Vec3d size = header.box_size();
   in.flatness_abs = options.flatness * norm(size);
@@ -173,7 +173,7 @@ Result<StreamInfo> inspect_impl(std::span<const std::uint8_t> bytes, bool payloa
     StreamInfo info;
     info.version_major = h.version_major;
     info.version_minor = h.version_minor;
-    info.transform = static_cast<CodecTransform>(h.transform);  // checked by the reader: 0, 1 or 2
+    info.transform = static_cast<CodecTransform>(h.transform);  // checked by the reader: 0 to 3
     info.levels = h.depth;
     info.quantization_bits = h.quantization_bits;
     info.level_weighting = h.flags & kFlagLevelWeighting;

@@ -1428,8 +1428,9 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
     // pierced remesh is within kRefineThresholdRms of the one without.
     // Each threshold is tried on the chosen size relaxed as chosen, then the
     // other way if the relaxation moved a vertex (horse, 1,100 base vertices,
-    // 3 %: relaxed 3 faces, unrelaxed 0); a threshold above what the
-    // refinement reached changes nothing and is skipped.
+    // 3 %: relaxed 3 faces, unrelaxed 0). On the size as chosen, a threshold
+    // above what its refinement reached (its final odd count standing for
+    // the budget, a few vertices apart) changes nothing and is skipped.
     if (remesh_choice && options.pierce && options.untangle && pool[chosen].result.stats.flipped_faces > 0) {
       const double plain_rms = pool[chosen].rms;
       const std::size_t target = pool[chosen].target;
@@ -1448,11 +1449,9 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
           Result<Candidate> again = evaluate(target, r, true, threshold);
           if (!again.ok()) return again.status();
           if (again->rms > kRefineThresholdRms * plain_rms) continue;
-          const double rms = finish(*again);
-          if (again->result.stats.flipped_faces < pool[chosen].result.stats.flipped_faces) {
+          finish(*again);
+          if (again->result.stats.flipped_faces < pool[chosen].result.stats.flipped_faces)
             pool[chosen] = std::move(again).value();
-            chosen_rms = rms;
-          }
         }
     }
     RemeshResult& best = pool[chosen].result;

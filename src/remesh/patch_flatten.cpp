@@ -5,7 +5,6 @@
 #include <Eigen/SparseLU>
 #include <Eigen/SparseCore>
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -30,40 +29,6 @@ std::optional<std::array<double, 3>> barycentric(Vec3d a, Vec3d b, Vec3d c, Vec3
   for (double& x : w) sum += (x = std::clamp(x, 0.0, 1.0));
   for (double& x : w) x /= sum;
   return w;
-}
-
-}  // namespace
-
-std::vector<std::array<std::uint32_t, 3>> triangle_neighbours(const TriangleMesh& mesh) {
-  std::vector<std::array<std::uint32_t, 3>> across(mesh.triangles.size(), {kNoIndex, kNoIndex, kNoIndex});
-  // Each undirected edge: its first (triangle, corner), its second
-  // triangle, and how many faces it has.
-  struct Seen {
-    std::uint32_t t, k, second_t, second_k, count;
-  };
-  std::unordered_map<std::uint64_t, Seen> edges;
-  edges.reserve(mesh.triangles.size() * 2);
-  for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t)
-    for (std::uint32_t k = 0; k < 3; ++k) {
-      const Triangle& tri = mesh.triangles[t];
-      auto [it, inserted] = edges.try_emplace(undirected_edge_key(tri[k], tri[(k + 1) % 3]), Seen{t, k, kNoIndex, 0, 1});
-      if (inserted) continue;
-      if (++it->second.count == 2) {
-        it->second.second_t = t;
-        it->second.second_k = k;
-      }
-    }
-  for (const auto& [key, e] : edges)
-    if (e.count == 2) {
-      across[e.t][e.k] = e.second_t;
-      across[e.second_t][e.second_k] = e.t;
-    }
-  return across;
-}
-
-PlanePoint InputPatch::plane_of(std::uint32_t input_vertex) const {
-  const auto it = std::lower_bound(vertices_.begin(), vertices_.end(), input_vertex);
-  return plane_[static_cast<std::size_t>(it - vertices_.begin())];
 }
 
 // True if the plane points of a disk patch, in a map about isometric in
@@ -105,8 +70,9 @@ bool one_to_one(const TriangleMesh& input, const std::vector<std::uint32_t>& tri
 // Cauchy-Riemann condition of the linear interpolant, up to the factor
 // i / (4 A)); the squared residuals, each over the triangle's area, are
 // minimized with two boundary vertices pinned. A developable patch (a plane
-// meeting a wall at a crease) comes out isometric, where the mean value map
-// onto a circle squeezed the wall (fandisk's regions). nullopt if the
+// meeting a wall at a crease) comes out isometric up to scale (the pins sit
+// at their 3D distance, a chord of the unfolded patch), where the mean value
+// map onto a circle squeezed the wall (fandisk's regions). nullopt if the
 // solve fails.
 std::optional<std::vector<PlanePoint>> conformal_map(const TriangleMesh& input, const std::vector<std::uint32_t>& tris,
                                                      const std::vector<std::uint32_t>& vertices,
@@ -185,6 +151,40 @@ std::optional<std::vector<PlanePoint>> conformal_map(const TriangleMesh& input, 
     if (!std::isfinite(plane[i].u) || !std::isfinite(plane[i].v)) return std::nullopt;
   }
   return plane;
+}
+
+}  // namespace
+
+std::vector<std::array<std::uint32_t, 3>> triangle_neighbours(const TriangleMesh& mesh) {
+  std::vector<std::array<std::uint32_t, 3>> across(mesh.triangles.size(), {kNoIndex, kNoIndex, kNoIndex});
+  // Each undirected edge: its first (triangle, corner), its second
+  // triangle, and how many faces it has.
+  struct Seen {
+    std::uint32_t t, k, second_t, second_k, count;
+  };
+  std::unordered_map<std::uint64_t, Seen> edges;
+  edges.reserve(mesh.triangles.size() * 2);
+  for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t)
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      const Triangle& tri = mesh.triangles[t];
+      auto [it, inserted] = edges.try_emplace(undirected_edge_key(tri[k], tri[(k + 1) % 3]), Seen{t, k, kNoIndex, 0, 1});
+      if (inserted) continue;
+      if (++it->second.count == 2) {
+        it->second.second_t = t;
+        it->second.second_k = k;
+      }
+    }
+  for (const auto& [key, e] : edges)
+    if (e.count == 2) {
+      across[e.t][e.k] = e.second_t;
+      across[e.second_t][e.second_k] = e.t;
+    }
+  return across;
+}
+
+PlanePoint InputPatch::plane_of(std::uint32_t input_vertex) const {
+  const auto it = std::lower_bound(vertices_.begin(), vertices_.end(), input_vertex);
+  return plane_[static_cast<std::size_t>(it - vertices_.begin())];
 }
 
 std::optional<InputPatch> InputPatch::grow(const TriangleMesh& input,

@@ -40,7 +40,7 @@ class InputPatch {
   // with any hole filled (up to kFillRounds rounds), mapped onto the plane:
   // by the least squares conformal map (two boundary vertices pinned at
   // their distance) where that is one to one, which keeps a developable
-  // patch isometric (a plane meeting a wall at a crease); else onto the unit
+  // patch isometric up to scale (a plane meeting a wall at a crease); else onto the unit
   // disk, the boundary by arc length onto the circle and the interior by
   // Floater's mean value weights (closer to conformal than uniform ones,
   // which pinched the untangling's regions in the plane). The disk map

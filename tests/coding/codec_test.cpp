@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "coding/codec_encoder.h"
 #include "mesh/nrm_format.h"
@@ -332,6 +333,55 @@ TEST(Codec, EncoderCutMatchesDecoderCut) {
   EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
 }
 
+// Streams written by earlier encoders decode as they did: the committed
+// corpus streams of transforms 1 (unlifted Loop) and 2 (lifted, update 1/4),
+// decoded whole without the flatness pass, against checksums of the
+// positions that the build before format 1.3 (e0341b1, `nmc decode
+// --flatness 0`) decoded: the sums of x, y and z, and the sum of
+// (i + 1)·(x + 2y + 3z), to 1e-9 of their scale. A transform byte read as
+// another Loop (3/16 instead of 1/4, say) moves the points by 1e-3 and more.
+TEST(Codec, OlderStreamsDecodeAsTheyDid) {
+  struct Golden {
+    const char* name;
+    std::size_t vertices;
+    double sx, sy, sz, sw;
+  };
+  const Golden goldens[] = {
+      {"torus_loop.nmc", 287, -1.683968846217113, 1.4355621648458041, -0.9126466927558006, -10974.8655562566},
+      {"torus_loop_lifted.nmc", 288, -2.212526681970375, 1.3896233019814475, -0.7964612957064822, -11103.874825302},
+      {"torus_loop_lifted_tangent.nmc", 285, -0.2657356925200337, 1.1812991094894711, -0.9916242825888203,
+       -11073.150406614457},
+      {"grid_boundary_loop_lifted.nmc", 64, 34.15887020772852, 31.574830907237292, -0.18401995702267582,
+       3402.7505473161436},
+  };
+  for (const Golden& g : goldens) {
+    const std::string path = std::string(NMC_TEST_DATA_DIR) + "/../../fuzz/corpus/decode_fuzz/" + g.name;
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    ASSERT_NE(f, nullptr) << path;
+    std::vector<std::uint8_t> bytes;
+    for (int c = std::fgetc(f); c != EOF; c = std::fgetc(f)) bytes.push_back(static_cast<std::uint8_t>(c));
+    std::fclose(f);
+    DecodeOptions options;
+    options.flatness = 0;
+    Result<DecodedMesh> d = decode(bytes, options);
+    ASSERT_TRUE(d.ok()) << g.name << ": " << d.status().message();
+    const std::vector<Vec3d>& p = d->mesh.positions;
+    ASSERT_EQ(p.size(), g.vertices) << g.name;
+    double sx = 0, sy = 0, sz = 0, sw = 0, scale = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      sx += p[i].x;
+      sy += p[i].y;
+      sz += p[i].z;
+      sw += static_cast<double>(i + 1) * (p[i].x + 2 * p[i].y + 3 * p[i].z);
+      scale += std::abs(p[i].x) + std::abs(p[i].y) + std::abs(p[i].z);
+    }
+    EXPECT_NEAR(sx, g.sx, 1e-9 * scale) << g.name;
+    EXPECT_NEAR(sy, g.sy, 1e-9 * scale) << g.name;
+    EXPECT_NEAR(sz, g.sz, 1e-9 * scale) << g.name;
+    EXPECT_NEAR(sw, g.sw, 1e-9 * scale * static_cast<double>(p.size())) << g.name;
+  }
+}
+
 // Writes the committed fuzz corpus (fuzz/corpus/decode_fuzz/) when run
 // explicitly:
 //   NMC_CORPUS_DIR=fuzz/corpus/decode_fuzz coding_test
@@ -361,7 +411,9 @@ TEST(Codec, DISABLED_WriteDecodeFuzzCorpus) {
       // written without it (1.0 and 1.1 encoders).
       {"ico_butterfly_tangent.nmc", make_icosahedron(), 2, 0.5, CodecTransform::Butterfly, 8, true},
       {"torus_loop_lifted_tangent.nmc", make_torus(6, 3), 2, 1.0, CodecTransform::LoopQuarter, 8, true},
-      // Format 1.3: transform 3 (the update factor 3/16).
+      // Format 1.3: transform 3 (the update factor 3/16). Rerunning this
+      // writer stamps 1.3 on every file, the older ones included: commit only
+      // the files it adds.
       {"torus_loop_3.nmc", make_torus(6, 3), 2, 1.0, CodecTransform::Loop, 8, true},
       {"grid_boundary_loop_3.nmc", make_plane_grid(2), 3, 0.5, CodecTransform::Loop, 6, true},
   };

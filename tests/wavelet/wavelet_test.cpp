@@ -372,18 +372,20 @@ TEST(Wavelet, ClosedLoopDetailsBoundTheErrorPerVertex) {
 // The lifting update keeps the coarse Loop control points near the surface:
 // a flat-faced polyhedron (each family's base, refined by midpoints, 4
 // levels), all details of levels >= 1 zeroed, is closer to itself with the
-// lifted Loop than without the update on every family. Measured (RMS vertex
-// error / diagonal, lifted vs unlifted): icosahedron 0.0237 / 0.0366, torus
-// 0.0094 / 0.0140, cube 0.049 / 0.106, grid 0.0021 / 0.0051, cylinder
-// 0.0114 / 0.0167, valence3to12 0.0032 / 0.0065, molecule 0.0034 / 0.0063:
-// ratios 0.42-0.68.
+// lifted Loop than without the update on every family, with either update
+// factor. Measured (RMS vertex error; update 3/16 / 1/4 / unlifted):
+// icosahedron 0.0372 / 0.0699 / 0.1079, torus 0.0226 / 0.0364 / 0.0544,
+// cube 0.0655 / 0.0841 / 0.1832, grid 0.0035 / 0.0030 / 0.0072, cylinder
+// 0.0225 / 0.0376 / 0.0552, valence3to12 0.0714 / 0.0908 / 0.1875, molecule
+// 0.0111 / 0.0151 / 0.0275: ratios to unlifted 0.34-0.49 (3/16) and
+// 0.42-0.68 (1/4).
 TEST(Wavelet, LiftedLoopTruncatesCloserThanUnlifted) {
   for (const auto& family : base_families()) {
     SemiRegularMesh mesh = refine(family.base, 4, 1.0, 4);
     const std::vector<Vec3d> x = displaced_positions(mesh, family.base, 0.0, 9);
-    double rms[2] = {0, 0};
+    double rms[3] = {0, 0, 0};
     int i = 0;
-    for (WaveletTransform t : {WaveletTransform::Loop, WaveletTransform::LoopUnlifted}) {
+    for (WaveletTransform t : {WaveletTransform::Loop, WaveletTransform::LoopQuarter, WaveletTransform::LoopUnlifted}) {
       WaveletCoefficients c = forward_transform(mesh, x, t).value();
       for (std::size_t d = 0; d < c.details.size(); ++d)
         if (mesh.birth_level(static_cast<std::uint32_t>(mesh.num_base_vertices() + d)) >= 2) c.details[d] = {};
@@ -392,7 +394,9 @@ TEST(Wavelet, LiftedLoopTruncatesCloserThanUnlifted) {
       for (std::size_t v = 0; v < x.size(); ++v) se += dot(y[v] - x[v], y[v] - x[v]);
       rms[i++] = std::sqrt(se / static_cast<double>(x.size()));
     }
-    EXPECT_LE(rms[0], 0.75 * rms[1]) << family.name << ": lifted " << rms[0] << ", unlifted " << rms[1];
+    std::printf("%s: lifted 3/16 %.4f, 1/4 %.4f, unlifted %.4f\n", family.name.c_str(), rms[0], rms[1], rms[2]);
+    EXPECT_LE(rms[0], 0.75 * rms[2]) << family.name << ": lifted (3/16) " << rms[0] << ", unlifted " << rms[2];
+    EXPECT_LE(rms[1], 0.75 * rms[2]) << family.name << ": lifted (1/4) " << rms[1] << ", unlifted " << rms[2];
   }
 }
 
