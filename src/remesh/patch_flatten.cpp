@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <span>
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
@@ -37,26 +38,21 @@ std::optional<std::array<double, 3>> barycentric(Vec3d a, Vec3d b, Vec3d c, Vec3
 // 3D area, and the boundary loop not crossing itself. (A triangulated disk
 // whose triangles all keep their orientation and whose boundary is a simple
 // curve is embedded.)
-bool one_to_one(const TriangleMesh& input, const std::vector<std::uint32_t>& tris,
-                const std::vector<std::uint32_t>& vertices, const std::vector<std::uint32_t>& loop,
-                const std::vector<PlanePoint>& plane) {
+// Every argument is in the patch's local vertex indices: `positions` its
+// vertices' 3D points, `triangles` its triangles, `loop` its boundary.
+bool one_to_one(std::span<const Vec3d> positions, std::span<const Triangle> triangles,
+                std::span<const std::uint32_t> loop, const std::vector<PlanePoint>& plane) {
   constexpr double kMinPlaneArea = 0.05;
-  auto local = [&](std::uint32_t v) {
-    return static_cast<std::size_t>(std::lower_bound(vertices.begin(), vertices.end(), v) - vertices.begin());
-  };
-  for (std::uint32_t t : tris) {
-    const Triangle& u = input.triangles[t];
-    const double area3 =
-        norm(cross(input.positions[u[1]] - input.positions[u[0]], input.positions[u[2]] - input.positions[u[0]]));
-    if (!(orient2(plane[local(u[0])], plane[local(u[1])], plane[local(u[2])]) > kMinPlaneArea * area3))
-      return false;
+  for (const Triangle& u : triangles) {
+    const double area3 = norm(cross(positions[u[1]] - positions[u[0]], positions[u[2]] - positions[u[0]]));
+    if (!(orient2(plane[u[0]], plane[u[1]], plane[u[2]]) > kMinPlaneArea * area3)) return false;
   }
   const std::size_t n = loop.size();
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 2; j < n; ++j) {
       if (i == 0 && j == n - 1) continue;  // adjacent through the wrap
-      const PlanePoint a = plane[local(loop[i])], b = plane[local(loop[(i + 1) % n])];
-      const PlanePoint c = plane[local(loop[j])], d = plane[local(loop[(j + 1) % n])];
+      const PlanePoint a = plane[loop[i]], b = plane[loop[(i + 1) % n]];
+      const PlanePoint c = plane[loop[j]], d = plane[loop[(j + 1) % n]];
       const double o1 = orient2(a, b, c), o2 = orient2(a, b, d), o3 = orient2(c, d, a), o4 = orient2(c, d, b);
       if (((o1 > 0) != (o2 > 0)) && ((o3 > 0) != (o4 > 0))) return false;
     }
@@ -73,26 +69,22 @@ bool one_to_one(const TriangleMesh& input, const std::vector<std::uint32_t>& tri
 // meeting a wall at a crease) comes out isometric up to scale (the pins sit
 // at their 3D distance, a chord of the unfolded patch), where the mean value
 // map onto a circle squeezed the wall (fandisk's regions). nullopt if the
-// solve fails.
-std::optional<std::vector<PlanePoint>> conformal_map(const TriangleMesh& input, const std::vector<std::uint32_t>& tris,
-                                                     const std::vector<std::uint32_t>& vertices,
-                                                     const std::vector<std::uint32_t>& loop) {
-  const std::size_t n = vertices.size();
+// solve fails. Arguments as for one_to_one().
+std::optional<std::vector<PlanePoint>> conformal_map(std::span<const Vec3d> positions,
+                                                     std::span<const Triangle> triangles,
+                                                     std::span<const std::uint32_t> loop) {
+  const std::size_t n = positions.size();
   if (n < 3 || loop.size() < 2) return std::nullopt;
-  auto local = [&](std::uint32_t v) {
-    return static_cast<std::uint32_t>(std::lower_bound(vertices.begin(), vertices.end(), v) - vertices.begin());
-  };
   // Pinned: the first loop vertex and the loop vertex farthest from it.
-  const std::uint32_t p0 = loop[0];
-  std::uint32_t p1 = loop[1];
+  const std::uint32_t pin0 = loop[0];
+  std::uint32_t pin1 = loop[1];
   double far = -1;
   for (std::uint32_t v : loop)
-    if (const double d = norm(input.positions[v] - input.positions[p0]); d > far) {
+    if (const double d = norm(positions[v] - positions[pin0]); d > far) {
       far = d;
-      p1 = v;
+      pin1 = v;
     }
   if (!(far > 0)) return std::nullopt;
-  const std::uint32_t pin0 = local(p0), pin1 = local(p1);
   std::vector<std::uint32_t> unknown(n, kNoIndex);
   std::uint32_t m = 0;
   for (std::uint32_t i = 0; i < n; ++i)
@@ -102,9 +94,8 @@ std::optional<std::vector<PlanePoint>> conformal_map(const TriangleMesh& input, 
   std::vector<Eigen::Triplet<double>> entries;
   std::vector<double> rhs;
   std::size_t row = 0;
-  for (std::uint32_t t : tris) {
-    const Triangle& tri = input.triangles[t];
-    const Vec3d a = input.positions[tri[0]], b = input.positions[tri[1]], c = input.positions[tri[2]];
+  for (const Triangle& tri : triangles) {
+    const Vec3d a = positions[tri[0]], b = positions[tri[1]], c = positions[tri[2]];
     const Vec3d normal = cross(b - a, c - a);
     const double twice_area = norm(normal);
     const double ab = norm(b - a);
@@ -117,7 +108,7 @@ std::optional<std::vector<PlanePoint>> conformal_map(const TriangleMesh& input, 
       // e_j = z_{j+2} - z_{j+1} = ea + i eb; e_j U_j = (ea u - eb v) + i (ea v + eb u).
       const PlanePoint p = z[(j + 2) % 3], q = z[(j + 1) % 3];
       const double ea = w * (p.u - q.u), eb = w * (p.v - q.v);
-      const std::uint32_t i = local(tri[static_cast<std::size_t>(j)]);
+      const std::uint32_t i = tri[static_cast<std::size_t>(j)];
       if (unknown[i] == kNoIndex) {
         const PlanePoint fixed = i == pin0 ? pinned0 : pinned1;
         re_rhs -= ea * fixed.u - eb * fixed.v;
@@ -274,10 +265,27 @@ std::optional<InputPatch> InputPatch::grow(const TriangleMesh& input,
   const auto chi = static_cast<long long>(patch.vertices_.size()) - static_cast<long long>(edges.size()) +
                    static_cast<long long>(tris.size());
   if (chi != 1) return std::nullopt;
+  // The patch in local vertex indices (patch.vertices_ order).
+  auto local = [&](std::uint32_t v) {
+    return static_cast<std::uint32_t>(std::lower_bound(patch.vertices_.begin(), patch.vertices_.end(), v) -
+                                      patch.vertices_.begin());
+  };
+  std::vector<Triangle> local_triangles;
+  local_triangles.reserve(tris.size());
+  for (std::uint32_t t : tris) {
+    const Triangle& u = input.triangles[t];
+    local_triangles.push_back({local(u[0]), local(u[1]), local(u[2])});
+  }
+  std::vector<Vec3d> local_positions;
+  local_positions.reserve(patch.vertices_.size());
+  for (std::uint32_t v : patch.vertices_) local_positions.push_back(input.positions[v]);
+  std::vector<std::uint32_t> local_loop;
+  local_loop.reserve(loop.size());
+  for (std::uint32_t v : loop) local_loop.push_back(local(v));
   // The least squares conformal map where it is one to one; else the mean
   // value map onto the unit circle (one to one by Floater's theorem).
-  if (std::optional<std::vector<PlanePoint>> conformal = conformal_map(input, tris, patch.vertices_, loop);
-      conformal && one_to_one(input, tris, patch.vertices_, loop, *conformal)) {
+  if (std::optional<std::vector<PlanePoint>> conformal = conformal_map(local_positions, local_triangles, local_loop);
+      conformal && one_to_one(local_positions, local_triangles, local_loop, *conformal)) {
     patch.plane_ = std::move(*conformal);
     return patch;
   }
@@ -290,23 +298,11 @@ std::optional<InputPatch> InputPatch::grow(const TriangleMesh& input,
     total += norm(input.positions[loop[(i + 1) % loop.size()]] - input.positions[loop[i]]);
   }
   if (!(total > 0)) return std::nullopt;
-  auto local = [&](std::uint32_t v) {
-    return static_cast<std::uint32_t>(std::lower_bound(patch.vertices_.begin(), patch.vertices_.end(), v) -
-                                      patch.vertices_.begin());
-  };
   std::vector<std::optional<PlanePoint>> fixed(patch.vertices_.size());
   for (std::size_t i = 0; i < loop.size(); ++i) {
     const double angle = 2.0 * std::numbers::pi * at[i] / total;
-    fixed[local(loop[i])] = PlanePoint{std::cos(angle), std::sin(angle)};
+    fixed[local_loop[i]] = PlanePoint{std::cos(angle), std::sin(angle)};
   }
-  std::vector<Triangle> local_triangles;
-  local_triangles.reserve(tris.size());
-  for (std::uint32_t t : tris) {
-    const Triangle& u = input.triangles[t];
-    local_triangles.push_back({local(u[0]), local(u[1]), local(u[2])});
-  }
-  std::vector<Vec3d> local_positions;
-  for (std::uint32_t v : patch.vertices_) local_positions.push_back(input.positions[v]);
   std::optional<std::vector<PlanePoint>> plane =
       tutte_embedding(patch.vertices_.size(), local_triangles, fixed, local_positions);
   if (!plane) return std::nullopt;
