@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli_common.h"
+#include "coding/codec_decoder.h"
 #include "commands.h"
 #include "nmc/io.h"
 #include "mesh/nrm_format.h"
@@ -15,19 +16,7 @@
 namespace nmc::cli {
 namespace {
 
-const char* transform_name(CodecTransform t) {
-  switch (t) {
-    case CodecTransform::Loop:
-      return "loop";
-    case CodecTransform::LoopQuarter:
-      return "loop-quarter";
-    case CodecTransform::LoopUnlifted:
-      return "loop-unlifted";
-    case CodecTransform::Butterfly:
-      break;
-  }
-  return "butterfly";
-}
+const char* transform_name(CodecTransform t) { return nmc::transform_name(detail::wavelet_transform(t)); }
 
 struct InfoArgs {
   std::string input;

@@ -52,6 +52,22 @@ enum class WaveletTransform { Butterfly, Loop, LoopUnlifted, LoopQuarter };
 
 inline bool is_loop(WaveletTransform t) { return t != WaveletTransform::Butterfly; }
 
+// The name `nmc encode --transform` takes for a transform (and `nmc info`
+// reports).
+inline const char* transform_name(WaveletTransform t) {
+  switch (t) {
+    case WaveletTransform::Loop:
+      return "loop";
+    case WaveletTransform::LoopQuarter:
+      return "loop-quarter";
+    case WaveletTransform::LoopUnlifted:
+      return "loop-unlifted";
+    case WaveletTransform::Butterfly:
+      break;
+  }
+  return "butterfly";
+}
+
 // Lifting update of the Loop wavelet: after the analysis of level j, both
 // endpoints of each odd vertex's parent edge move by the update factor times
 // its detail (in world coordinates); the synthesis first takes that back. Why:

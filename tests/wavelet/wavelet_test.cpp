@@ -39,19 +39,6 @@ std::map<std::uint32_t, double> as_map(const Stencil& s) {
 
 constexpr WaveletTransform kTransforms[] = {WaveletTransform::Butterfly, WaveletTransform::Loop,
                                             WaveletTransform::LoopUnlifted, WaveletTransform::LoopQuarter};
-const char* name(WaveletTransform t) {
-  switch (t) {
-    case WaveletTransform::Loop:
-      return "loop";
-    case WaveletTransform::LoopQuarter:
-      return "loop-quarter";
-    case WaveletTransform::LoopUnlifted:
-      return "loop-unlifted";
-    case WaveletTransform::Butterfly:
-      break;
-  }
-  return "butterfly";
-}
 
 // ≤ 1e-12·diag: double round-off of a few dozen stencil applications per
 // level and (Loop) a sparse LU solve.
@@ -71,7 +58,7 @@ void check_perfect_reconstruction(WaveletTransform t, int max_levels = 5) {
         ASSERT_EQ(y.size(), x.size());
         double worst = 0;
         for (std::size_t v = 0; v < x.size(); ++v) worst = std::max(worst, norm(y[v] - x[v]));
-        EXPECT_LE(worst, 1e-12 * diag) << family.name << " J=" << levels << " fraction " << fraction << " " << name(t);
+        EXPECT_LE(worst, 1e-12 * diag) << family.name << " J=" << levels << " fraction " << fraction << " " << transform_name(t);
       }
     }
   }
@@ -169,8 +156,8 @@ TEST(Wavelet, PlanarInputHasNoNormalDetails) {
         worst = std::max(worst, std::abs(d.x));
         tangential = std::max(tangential, std::hypot(d.y, d.z));
       }
-      EXPECT_LE(worst, 1e-14) << name(t);  // diag ~1.4: round-off only
-      EXPECT_GT(tangential, 1e-3) << name(t);  // the test has something to say
+      EXPECT_LE(worst, 1e-14) << transform_name(t);  // diag ~1.4: round-off only
+      EXPECT_GT(tangential, 1e-3) << transform_name(t);  // the test has something to say
     }
   }
 }
@@ -226,7 +213,7 @@ TEST(Wavelet, DetailsDecayOnTheSphere) {
     ASSERT_EQ(level_max.size(), 5u);
     ASSERT_GT(level_max.front(), 0.01);  // icosahedron to sphere: a real signal
     for (std::size_t j = 1; j < level_max.size(); ++j)
-      EXPECT_LE(level_max[j], 0.5 * level_max[j - 1]) << name(t) << " level " << j;
+      EXPECT_LE(level_max[j], 0.5 * level_max[j - 1]) << transform_name(t) << " level " << j;
   }
 }
 
@@ -323,7 +310,7 @@ TEST(Wavelet, ClosedLoopDetailsBoundTheErrorPerVertex) {
         closed_loop_details(mesh, x, open, t, open.scale, [](std::uint32_t, int, Vec3d d) { return d; }).value();
     ASSERT_EQ(same.size(), open.details.size());
     for (std::size_t i = 0; i < open.details.size(); ++i)
-      EXPECT_LE(norm(same[i] - open.details[i]), 1e-12 * diag) << name(t) << " detail " << i;
+      EXPECT_LE(norm(same[i] - open.details[i]), 1e-12 * diag) << transform_name(t) << " detail " << i;
   }
   const double step = 1e-3 * diag;
   const auto round_to_step = [step](Vec3d d) {
@@ -355,16 +342,16 @@ TEST(Wavelet, ClosedLoopDetailsBoundTheErrorPerVertex) {
       // says why), and the update spreads each detail's rounding to the
       // even points around it. Measured: closed 0.0051, open 0.0065 (a
       // rounding bound of 0.0034): the frames alone win 1.27x.
-      EXPECT_LE(worst_closed, 2.0 * step) << name(t);
-      EXPECT_GT(worst_open, 1.15 * worst_closed) << name(t);
+      EXPECT_LE(worst_closed, 2.0 * step) << transform_name(t);
+      EXPECT_GT(worst_open, 1.15 * worst_closed) << transform_name(t);
       continue;
     }
     // One rounding in an orthonormal frame: these vertices are placed last,
     // from the decoded coarser points their details were computed against.
-    EXPECT_LE(worst_closed, 0.5 * std::sqrt(3.0) * step * (1 + 1e-9)) << name(t);
+    EXPECT_LE(worst_closed, 0.5 * std::sqrt(3.0) * step * (1 + 1e-9)) << transform_name(t);
     // What the closed loop removes (measured: Butterfly 212x, Loop 4.6x: its
     // smoothing spreads the turned frame's error instead of passing it on).
-    EXPECT_GT(worst_open, (t == WaveletTransform::Butterfly ? 50.0 : 2.0) * worst_closed) << name(t);
+    EXPECT_GT(worst_open, (t == WaveletTransform::Butterfly ? 50.0 : 2.0) * worst_closed) << transform_name(t);
   }
 }
 
