@@ -61,7 +61,8 @@ nlohmann::json remesh_stats_json(const RemeshStats& s, BaseChoice choice) {
           {"flipped_faces", s.flipped_faces},
           {"fit_vertices", s.fit_vertices},
           {"unfolded_vertices", s.unfolded_vertices},
-          {"untangled_vertices", s.untangled_vertices}};
+          {"untangled_vertices", s.untangled_vertices},
+          {"refine_fallback_threshold", s.refine_fallback_threshold}};
 }
 
 }  // namespace nmc::cli

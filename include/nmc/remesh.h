@@ -108,8 +108,14 @@ struct RemeshStats {
   // measure closer), and how far (absolute, from the pierced positions).
   std::size_t fit_vertices = 0;
   double fit_rms_offset = 0, fit_max_offset = 0;
-  // Wall seconds: the chosen base's simplification, and the rest of the stage
-  // (refinement, and every other candidate remesh and its measurement).
+  // The refinement's fallback threshold the kept remesh was refined with:
+  // RemeshOptions::refine_fallback_threshold, or one of the remesh choice's
+  // own where its retry kept that (1: none).
+  double refine_fallback_threshold = 1.0;
+  // Wall seconds: the chosen base's simplification, the kept candidate's fit
+  // and untangling, and the rest of the stage in `refine` (refinement, every
+  // other candidate remesh and its measurement, fit and untangling, and the
+  // remesh choice's retries); the four add up to the whole remesh.
   double seconds_simplify = 0, seconds_refine = 0, seconds_fit = 0, seconds_untangle = 0;
 };
 

@@ -1157,6 +1157,7 @@ Result<RemeshResult> remesh_with_base(const TriangleMesh& input, const CleanMesh
   if (!relax) simplify_options.relax_sweeps = 0;
   NMC_ASSIGN_OR_RETURN(BaseDomain domain, simplify_to_base(clean.mesh, simplify_options));
   RemeshResult result;
+  result.stats.refine_fallback_threshold = refine_threshold;
   result.stats.seconds_simplify = elapsed(start);
   result.stats.input_vertices = count_referenced_vertices(input);
   result.stats.split_bowties = clean.split_bowties;
@@ -1339,7 +1340,6 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
         judge(false, *c, 1.0);
       }
     }
-    const double seconds_choice = elapsed(start);
     // One query on the input for the fit and the flipped-face count.
     NMC_ASSIGN_OR_RETURN(InputSurface surface, InputSurface::build(clean.mesh, 2));
     // Fit, untangling and flipped-face count of one candidate; returns its
@@ -1455,10 +1455,12 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
         }
     }
     RemeshResult& best = pool[chosen].result;
-    // The stage's wall time: every candidate's remesh and measurement (the
-    // fit and the untangling are timed apart, for the kept candidate; those
-    // of the other finished candidates are not reported).
-    best.stats.seconds_refine = seconds_choice - best.stats.seconds_simplify;
+    // The stage's wall time: every candidate's remesh and measurement, the
+    // other finished candidates' fits and untanglings and the retries (the
+    // kept candidate's fit and untangling are timed apart), so that the four
+    // figures add up to the whole remesh.
+    best.stats.seconds_refine =
+        elapsed(start) - best.stats.seconds_simplify - best.stats.seconds_fit - best.stats.seconds_untangle;
     return std::move(best);
   } catch (const std::bad_alloc&) {
     return resource_limit("remesh: out of memory");

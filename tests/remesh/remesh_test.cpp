@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 #include <cmath>
 #include <cstdio>
@@ -12,10 +13,12 @@
 #include "mesh/nrm_format.h"
 #include "metric/point_triangle.h"
 #include "nmc/generate.h"
+#include "nmc/io.h"
 #include "nmc/metric.h"
 #include "nmc/remesh.h"
 #include "remesh/simplify.h"
 #include "support/semi_regular_families.h"
+#include "support/test_support.h"
 #include "wavelet/wavelet.h"
 
 namespace nmc {
@@ -376,6 +379,43 @@ TEST(NormalRemesh, FallbackThresholdSpendsTheBudgetAwayFromFallbacks) {
   RemeshOptions bad = options;
   bad.refine_fallback_threshold = 1.5;
   EXPECT_FALSE(normal_remesh(input, bad).ok());
+}
+
+// The remesh choice's retry (normal_remesh.cpp, kRefineThresholds) on the
+// one shared mesh whose chosen candidate keeps flipped faces without it:
+// fandisk's sharp creases. The coding choice at the same base size has
+// neither the retry nor the untangling's region stage. Measured
+// (2026-12-23): the remesh choice keeps 64 base vertices refined with the
+// threshold 5 %, 3 flipped faces, 77.66 dB; the coding choice at 64, 38
+// faces. Also checks that the four stage times add up to the call's wall
+// time (the retries are counted in `refine`).
+TEST(NormalRemesh, SlowRemeshChoiceRetriesWhereFacesStayTurnedOver) {
+  const std::string path = test::shared_mesh_path("fandisk.off");
+  if (path.empty()) GTEST_SKIP() << "../shared is absent: no fandisk.off";
+  Result<TriangleMesh> input = read_mesh(path);
+  ASSERT_TRUE(input.ok()) << input.status().message();
+  RemeshOptions options;
+  options.base_choice = BaseChoice::Remesh;
+  const auto start = std::chrono::steady_clock::now();
+  Result<RemeshResult> chosen = normal_remesh(*input, options);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(chosen.ok()) << chosen.status().message();
+  const RemeshStats& s = chosen->stats;
+  RemeshOptions forced = options;
+  forced.base_choice = BaseChoice::Coding;
+  forced.base_vertices = s.base_vertices;
+  Result<RemeshResult> plain = normal_remesh(*input, forced);
+  ASSERT_TRUE(plain.ok()) << plain.status().message();
+  std::printf("remesh choice: base %zu, threshold %.2f, %zu flipped faces; coding choice: base %zu, %zu\n",
+              s.base_vertices, s.refine_fallback_threshold, s.flipped_faces, plain->stats.base_vertices,
+              plain->stats.flipped_faces);
+  EXPECT_LT(s.refine_fallback_threshold, 1.0);  // the retry's remesh was kept
+  EXPECT_DOUBLE_EQ(plain->stats.refine_fallback_threshold, 1.0);
+  EXPECT_LE(s.flipped_faces, 6u);
+  EXPECT_LT(4 * s.flipped_faces, plain->stats.flipped_faces);
+  const double stages = s.seconds_simplify + s.seconds_refine + s.seconds_fit + s.seconds_untangle;
+  std::printf("stages %.2f s, wall %.2f s\n", stages, wall);
+  EXPECT_NEAR(stages, wall, 0.05 * wall + 0.2);
 }
 
 // Undirected boundary edges (used by one triangle) of a mesh.
