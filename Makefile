@@ -4,6 +4,7 @@
 #               (-g1: line tables are all ASan reports need, and the build is ~1 min shorter)
 #   make bench  install deps, Release build, benchmarks
 #   make fuzz   clang libFuzzer build, run each fuzzer FUZZ_SECONDS (default 300)
+#   make format rewrite the C++ sources in the house format (.clang-format; `make test` checks it)
 # After any of them the CLI is at build/bin/nmc.
 JOBS ?= $(shell nproc)
 FUZZ_SECONDS ?= 300
@@ -13,7 +14,7 @@ ASAN_DIR := $(BUILD)/asan
 FUZZ_DIR := $(BUILD)/fuzz
 DEMO_DIR := $(BUILD)/demo
 
-.PHONY: all deps release asan demo test bench fuzz fuzz-build clean
+.PHONY: all deps release asan demo test bench fuzz fuzz-build format clean
 
 all: release
 
@@ -48,6 +49,9 @@ bench: release
 
 fuzz: fuzz-build
 	@scripts/run-fuzzers.sh $(FUZZ_DIR)/bin $(FUZZ_SECONDS)
+
+format: deps
+	@scripts/check-format.sh --fix
 
 clean:
 	rm -rf $(BUILD)

@@ -160,11 +160,12 @@ void run_decode(benchmark::State& state, bool dense, bool flatness = false) {
   // Page faults per decode: first touches of memory the allocator had given
   // back to the system, a large part of the time on a virtual machine.
   getrusage(RUSAGE_SELF, &usage);
-  state.counters["faults"] = static_cast<double>(usage.ru_minflt + usage.ru_majflt - faults_before) /
-                             static_cast<double>(state.iterations());
+  state.counters["faults"] =
+      static_cast<double>(usage.ru_minflt + usage.ru_majflt - faults_before) / static_cast<double>(state.iterations());
   if (dense) state.counters["bytes"] = static_cast<double>(f.stream.bytes.size());
   state.counters["vertices"] = static_cast<double>(vertices);
-  state.counters["vertices/s"] = benchmark::Counter(static_cast<double>(vertices), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["vertices/s"] =
+      benchmark::Counter(static_cast<double>(vertices), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["peak_B_per_vertex"] = peak_per_vertex;
 }
 

@@ -33,9 +33,8 @@ const Fixture& fixture() {
   static const Fixture f = [] {
     Fixture x;
     const std::string venus = std::string(NMC_SHARED_DIR) + "/data/meshes/venus.off";
-    nmc::Result<nmc::TriangleMesh> mesh = std::filesystem::exists(venus)
-                                              ? nmc::read_mesh(venus)
-                                              : nmc::Result<nmc::TriangleMesh>(nmc::make_icosphere(6));
+    nmc::Result<nmc::TriangleMesh> mesh =
+        std::filesystem::exists(venus) ? nmc::read_mesh(venus) : nmc::Result<nmc::TriangleMesh>(nmc::make_icosphere(6));
     if (!mesh.ok()) {
       std::fprintf(stderr, "metric_bench: %s\n", mesh.status().message().c_str());
       std::exit(1);
@@ -48,8 +47,8 @@ const Fixture& fixture() {
     std::mt19937_64 rng(2024);
     std::uniform_real_distribution<double> u(-x.epsilon, x.epsilon);
     for (nmc::Vec3d& p : x.moved.positions) p += nmc::Vec3d{u(rng), u(rng), u(rng)};
-    std::printf("metric_bench: %s, %zu vertices, %zu faces, eps = %.3g\n", x.name.c_str(),
-                x.target.positions.size(), x.target.triangles.size(), x.epsilon);
+    std::printf("metric_bench: %s, %zu vertices, %zu faces, eps = %.3g\n", x.name.c_str(), x.target.positions.size(),
+                x.target.triangles.size(), x.epsilon);
     return x;
   }();
   return f;
@@ -98,8 +97,8 @@ void BM_Symmetric1M(benchmark::State& state) {
     if (!plausible(state, r->a_to_b, f.epsilon) || !plausible(state, r->b_to_a, f.epsilon)) return;
     state.counters["psnr_db"] = r->psnr_db();
   }
-  state.counters["samples_per_s"] = benchmark::Counter(2.0 * static_cast<double>(options.samples),
-                                                       benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["samples_per_s"] =
+      benchmark::Counter(2.0 * static_cast<double>(options.samples), benchmark::Counter::kIsIterationInvariantRate);
   state.SetLabel(f.name);
 }
 BENCHMARK(BM_Symmetric1M)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);

@@ -25,7 +25,8 @@ Fixture& fixture(int levels) {
   static std::map<int, std::unique_ptr<Fixture>> cache;
   auto& slot = cache[levels];
   if (!slot) {
-    slot = std::make_unique<Fixture>(Fixture{make_torus(16, 6), SemiRegularMesh::from_base(make_torus(16, 6)).value(), {}});
+    slot = std::make_unique<Fixture>(
+        Fixture{make_torus(16, 6), SemiRegularMesh::from_base(make_torus(16, 6)).value(), {}});
     slot->mesh.split_uniformly(levels);
     slot->mesh.canonicalize();
     WaveletCoefficients zero;
@@ -47,14 +48,16 @@ void run_forward(benchmark::State& state, WaveletTransform t) {
   Fixture& f = fixture(5);
   for (auto _ : state) benchmark::DoNotOptimize(forward_transform(f.mesh, f.positions, t));
   state.counters["vertices"] = static_cast<double>(f.mesh.num_vertices());
-  state.counters["vertices/s"] = benchmark::Counter(static_cast<double>(f.mesh.num_vertices()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["vertices/s"] =
+      benchmark::Counter(static_cast<double>(f.mesh.num_vertices()), benchmark::Counter::kIsIterationInvariantRate);
 }
 void run_inverse(benchmark::State& state, WaveletTransform t) {
   Fixture& f = fixture(5);
   WaveletCoefficients c = forward_transform(f.mesh, f.positions, t).value();
   for (auto _ : state) benchmark::DoNotOptimize(inverse_transform(f.mesh, c, t));
   state.counters["vertices"] = static_cast<double>(f.mesh.num_vertices());
-  state.counters["vertices/s"] = benchmark::Counter(static_cast<double>(f.mesh.num_vertices()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["vertices/s"] =
+      benchmark::Counter(static_cast<double>(f.mesh.num_vertices()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_ButterflyForward(benchmark::State& s) { run_forward(s, WaveletTransform::Butterfly); }

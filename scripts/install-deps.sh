@@ -8,6 +8,7 @@ set -euo pipefail
 packages=(
   build-essential cmake make pkg-config
   clang libclang-rt-14-dev   # libFuzzer and sanitizer runtimes for the fuzz targets
+  clang-format-14            # the house format (scripts/check-format.sh, a test)
   libeigen3-dev              # linear algebra, sparse solvers
   libembree-dev              # BVH point and ray queries
   libcli11-dev               # command-line parsing

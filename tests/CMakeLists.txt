@@ -45,3 +45,8 @@ add_test(NAME package_consumer
           -DNMC_SANITIZE=${NMC_SANITIZE}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer_test.cmake)
 set_tests_properties(package_consumer PROPERTIES LABELS "package;slow" TIMEOUT 600)
+
+# The house format (.clang-format): fails when a source differs from what
+# clang-format 14 makes of it (`make format` rewrites them).
+add_test(NAME format_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+set_tests_properties(format_check PROPERTIES LABELS "style" TIMEOUT 300)

@@ -159,7 +159,8 @@ int run_encode(const EncodeArgs& args, bool target_given) {
   std::optional<TriangleMesh> input_mesh;  // the reference for --target-psnr
   std::shared_ptr<SemiRegularSurface> surface;
   if (looks_like_nrm(*bytes)) {
-    if (target_given) return report_error(invalid_argument("--target-psnr needs the original mesh as input, not a .nrm"));
+    if (target_given)
+      return report_error(invalid_argument("--target-psnr needs the original mesh as input, not a .nrm"));
     Result<SemiRegularSurface> parsed = parse_nrm(*bytes);
     if (!parsed.ok()) return report_error(parsed.status().with_prefix(args.input));
     surface = std::make_shared<SemiRegularSurface>(std::move(parsed).value());
@@ -180,7 +181,10 @@ int run_encode(const EncodeArgs& args, bool target_given) {
     const RemeshStats& s = remeshed->stats;
     remesh_report = remesh_stats_json(s, remesh_options.base_choice);
     remesh_report["mode"] = args.remesh;
-    remesh_report["seconds"] = {{"simplify", s.seconds_simplify}, {"refine", s.seconds_refine}, {"fit", s.seconds_fit}, {"untangle", s.seconds_untangle}};
+    remesh_report["seconds"] = {{"simplify", s.seconds_simplify},
+                                {"refine", s.seconds_refine},
+                                {"fit", s.seconds_fit},
+                                {"untangle", s.seconds_untangle}};
     surface = remeshed->surface;
     input_mesh = std::move(mesh).value();
   }
@@ -195,8 +199,9 @@ int run_encode(const EncodeArgs& args, bool target_given) {
   std::uint64_t cut = args.max_bytes;
   if (target_given) {
     stage_start = std::chrono::steady_clock::now();
-    Result<PrefixQuality> q = shortest_prefix_for_psnr(stream->bytes, shortest_decodable_prefix(*stream), *input_mesh, args.target_psnr,
-                                                       {args.metric_samples, args.flatness}, progress);
+    Result<PrefixQuality> q =
+        shortest_prefix_for_psnr(stream->bytes, shortest_decodable_prefix(*stream), *input_mesh, args.target_psnr,
+                                 {args.metric_samples, args.flatness}, progress);
     if (!q.ok()) return report_error(q.status().with_prefix(args.input));
     reached = *q;
     if (q->bytes < stream->bytes.size()) cut = q->bytes;
@@ -271,7 +276,10 @@ Runner add_encode_command(CLI::App& app) {
   auto args = std::make_shared<EncodeArgs>();
   app.add_option("input", args->input, "A mesh (.ply, .obj, .off; remeshed first) or a remesh (.nrm)")->required();
   app.add_option("-o,--output", args->output, "The .nmc stream to write")->required();
-  app.add_option("--transform", args->transform, "Wavelet: butterfly | loop | loop-quarter | loop-unlifted (the earlier Loop wavelets: lifting update 1/4, and none; for comparisons)")->capture_default_str();
+  app.add_option("--transform", args->transform,
+                 "Wavelet: butterfly | loop | loop-quarter | loop-unlifted (the earlier Loop wavelets: lifting update "
+                 "1/4, and none; for comparisons)")
+      ->capture_default_str();
   app.add_option("--max-bytes", args->max_bytes, "Cut the stream to at most this many bytes (0: no cut)");
   app.add_flag("--keep-tail", args->keep_tail,
                "Keep the whole stream (by default its tail is dropped where a shorter prefix measures closer to the "
@@ -288,7 +296,8 @@ Runner add_encode_command(CLI::App& app) {
                  "normal (piercing) | parametric (every new vertex at its parametric midpoint)")
       ->capture_default_str();
   add_remesh_options(app, args->remesh_options, "Remesh: ");
-  app.add_option("--metric-samples", args->metric_samples, "Samples per direction for --target-psnr and the tail measurement")
+  app.add_option("--metric-samples", args->metric_samples,
+                 "Samples per direction for --target-psnr and the tail measurement")
       ->check(CLI::Range(std::size_t{1000}, std::size_t{1} << 26))
       ->capture_default_str();
   app.add_option("--flatness", args->flatness,

@@ -5,8 +5,8 @@
 
 #include "cli_common.h"
 #include "commands.h"
-#include "nmc/generate.h"
 #include "mesh/nrm_format.h"
+#include "nmc/generate.h"
 #include "nmc/io.h"
 #include "wavelet/wavelet.h"
 
@@ -43,9 +43,7 @@ void perturb(TriangleMesh& mesh, double noise_rel, std::uint64_t seed) {
   }
 }
 
-bool is_nrm_path(const std::string& path) {
-  return path.size() >= 4 && path.compare(path.size() - 4, 4, ".nrm") == 0;
-}
+bool is_nrm_path(const std::string& path) { return path.size() >= 4 && path.compare(path.size() - 4, 4, ".nrm") == 0; }
 
 // A semi-regular surface: the shape as base mesh, refined uniformly with
 // Butterfly subdivision (zero details).
@@ -67,8 +65,11 @@ int write_semi_regular(const GenerateArgs& args, const TriangleMesh& base, const
   progress.stage("generate: wrote " + args.output + " (" + std::to_string(args.levels) + " levels, " +
                  std::to_string(surface.positions.size()) + " vertices)");
   if (args.json)
-    print_json({{"shape", args.shape}, {"output", args.output}, {"levels", args.levels},
-                {"vertices", surface.positions.size()}, {"bytes", bytes.size()}});
+    print_json({{"shape", args.shape},
+                {"output", args.output},
+                {"levels", args.levels},
+                {"vertices", surface.positions.size()},
+                {"bytes", bytes.size()}});
   return kExitOk;
 }
 
@@ -108,8 +109,8 @@ int run_generate(const GenerateArgs& args) {
   Status written = write_mesh(args.output, mesh, write_options);
   if (!written.ok()) return report_write_error(written);
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  progress.stage("generate: wrote " + args.output + " (" + std::to_string(mesh.positions.size()) +
-                 " vertices, " + std::to_string(mesh.triangles.size()) + " faces)");
+  progress.stage("generate: wrote " + args.output + " (" + std::to_string(mesh.positions.size()) + " vertices, " +
+                 std::to_string(mesh.triangles.size()) + " faces)");
   if (args.json)
     print_json({{"shape", args.shape},
                 {"output", args.output},

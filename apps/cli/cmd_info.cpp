@@ -8,10 +8,10 @@
 #include "cli_common.h"
 #include "coding/codec_decoder.h"
 #include "commands.h"
-#include "nmc/io.h"
 #include "mesh/nrm_format.h"
-#include "nmc/mesh.h"
 #include "nmc/codec.h"
+#include "nmc/io.h"
+#include "nmc/mesh.h"
 
 namespace nmc::cli {
 namespace {
@@ -103,8 +103,8 @@ int run_nrm_info(const InfoArgs& args) {
                 level["faces"].get<std::size_t>(), level["split_faces"].get<std::size_t>(),
                 level["vertices_up_to"].get<std::size_t>());
   std::printf("  vertices              %zu\n", mesh.num_vertices());
-  std::printf("  extracted faces       %zu (genus %lld, %zu components, %zu boundary loops)\n", extracted.triangles.size(),
-              info.genus, info.components, info.boundary_loops);
+  std::printf("  extracted faces       %zu (genus %lld, %zu components, %zu boundary loops)\n",
+              extracted.triangles.size(), info.genus, info.components, info.boundary_loops);
   std::printf("  source vertices       %llu\n", static_cast<unsigned long long>(surface->source_vertices));
   return kExitOk;
 }
@@ -153,8 +153,8 @@ int run_nmc_info(const InfoArgs& args) {
   std::printf("  transform             %s, %d levels, %d quantization bits, level weighting %s, tangent weighting %s\n",
               transform_name(info->transform), info->levels, info->quantization_bits,
               info->level_weighting ? "on" : "off", info->tangent_weighting ? "on" : "off");
-  std::printf("  base                  %llu vertices, %llu faces\n", static_cast<unsigned long long>(info->base_vertices),
-              static_cast<unsigned long long>(info->base_faces));
+  std::printf("  base                  %llu vertices, %llu faces\n",
+              static_cast<unsigned long long>(info->base_vertices), static_cast<unsigned long long>(info->base_faces));
   std::printf("  source vertices       %llu (hierarchy %llu)\n", static_cast<unsigned long long>(info->source_vertices),
               static_cast<unsigned long long>(info->hierarchy_vertices));
   std::printf("  bytes                 %llu of %llu present%s\n", static_cast<unsigned long long>(info->bytes_present),
@@ -186,16 +186,15 @@ int run_info(const InfoArgs& args) {
   std::printf("  edges                 %zu\n", info.edges);
   std::printf("  components            %zu\n", info.components);
   std::printf("  boundary loops        %zu (%zu boundary edges)\n", info.boundary_loops, info.boundary_edges);
-  std::printf("  non-manifold          %zu edges, %zu vertices\n", info.non_manifold_edges,
-              info.non_manifold_vertices);
+  std::printf("  non-manifold          %zu edges, %zu vertices\n", info.non_manifold_edges, info.non_manifold_vertices);
   std::printf("  degenerate faces      %zu repeated-index, %zu zero-area\n", info.degenerate_faces,
               info.zero_area_faces);
   std::printf("  duplicate faces       %zu\n", info.duplicate_faces);
   std::printf("  euler characteristic  %lld\n", info.euler_characteristic);
   std::printf("  genus                 %lld\n", info.genus);
   if (!info.bbox.empty())
-    std::printf("  bbox                  [%.9g %.9g %.9g] - [%.9g %.9g %.9g]\n", info.bbox.min.x,
-                info.bbox.min.y, info.bbox.min.z, info.bbox.max.x, info.bbox.max.y, info.bbox.max.z);
+    std::printf("  bbox                  [%.9g %.9g %.9g] - [%.9g %.9g %.9g]\n", info.bbox.min.x, info.bbox.min.y,
+                info.bbox.min.z, info.bbox.max.x, info.bbox.max.y, info.bbox.max.z);
   std::printf("  bbox diagonal         %.9g\n", info.bbox_diag);
   std::printf("  consistently oriented %s (signed volume %.9g: %s)\n", info.consistently_oriented ? "yes" : "no",
               info.signed_volume, info.signed_volume >= 0 ? "outward" : "inside-out");

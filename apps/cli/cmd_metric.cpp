@@ -20,9 +20,8 @@ struct MetricArgs {
 };
 
 nlohmann::json one_sided_json(const OneSidedError& e, double diag) {
-  return {{"samples", e.samples}, {"mean", e.mean},           {"rms", e.rms},
-          {"max", e.max},         {"mean_rel", e.mean / diag}, {"rms_rel", e.rms / diag},
-          {"max_rel", e.max / diag}};
+  return {{"samples", e.samples},      {"mean", e.mean},          {"rms", e.rms},           {"max", e.max},
+          {"mean_rel", e.mean / diag}, {"rms_rel", e.rms / diag}, {"max_rel", e.max / diag}};
 }
 
 int run_metric(const MetricArgs& args) {
@@ -59,11 +58,11 @@ int run_metric(const MetricArgs& args) {
     return kExitOk;
   }
   std::printf("A = %s, B = %s, diagonal of A = %.9g\n", args.a.c_str(), args.b.c_str(), r.diag);
-  std::printf("%-10s %10s %14s %14s %14s %12s %12s %12s\n", "direction", "samples", "mean", "rms", "max",
-              "mean_rel", "rms_rel", "max_rel");
+  std::printf("%-10s %10s %14s %14s %14s %12s %12s %12s\n", "direction", "samples", "mean", "rms", "max", "mean_rel",
+              "rms_rel", "max_rel");
   auto row = [&](const char* name, std::size_t samples, double mean, double rms, double max) {
-    std::printf("%-10s %10zu %14.7g %14.7g %14.7g %12.5e %12.5e %12.5e\n", name, samples, mean, rms, max,
-                mean / r.diag, rms / r.diag, max / r.diag);
+    std::printf("%-10s %10zu %14.7g %14.7g %14.7g %12.5e %12.5e %12.5e\n", name, samples, mean, rms, max, mean / r.diag,
+                rms / r.diag, max / r.diag);
   };
   row("A->B", r.a_to_b.samples, r.a_to_b.mean, r.a_to_b.rms, r.a_to_b.max);
   row("B->A", r.b_to_a.samples, r.b_to_a.mean, r.b_to_a.rms, r.b_to_a.max);
@@ -78,7 +77,9 @@ Runner add_metric_command(CLI::App& app) {
   auto args = std::make_shared<MetricArgs>();
   app.add_option("a", args->a, "Reference mesh A (its diagonal normalizes the figures)")->required();
   app.add_option("b", args->b, "Mesh B")->required();
-  app.add_option("--samples", args->options.samples, "Area-uniform face points per direction, besides every vertex (mean and RMS over the face points, max over all)")
+  app.add_option("--samples", args->options.samples,
+                 "Area-uniform face points per direction, besides every vertex (mean and RMS over the face points, max "
+                 "over all)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 32))
       ->capture_default_str();
   app.add_option("--seed", args->options.seed, "Seed of the face sampling")->capture_default_str();

@@ -149,8 +149,8 @@ void add_row(RdRun& run, const std::string& codec, std::uint64_t bytes, double s
     return;
   }
   RdRow row{codec, bytes, run.bpv(bytes), error->psnr_db(), error->rms_rel(), error->max_rel(), seconds};
-  run.progress.stage("rd: " + codec + ": " + std::to_string(bytes) + " bytes (" + general(row.bpv, 3) +
-                     " bpv): PSNR " + fixed(row.psnr_db, 2) + " dB");
+  run.progress.stage("rd: " + codec + ": " + std::to_string(bytes) + " bytes (" + general(row.bpv, 3) + " bpv): PSNR " +
+                     fixed(row.psnr_db, 2) + " dB");
   run.rows.push_back(std::move(row));
 }
 
@@ -189,7 +189,8 @@ Result<RemeshStage> remesh_input(RdRun& run, RemeshOptions options, bool pierce,
 std::vector<std::uint64_t> prefix_ladder(std::size_t vertices, std::uint64_t stream_bytes) {
   std::vector<std::uint64_t> ladder;
   for (double bpv : kBpvLadder) {
-    const auto bytes = std::min(stream_bytes, static_cast<std::uint64_t>(std::floor(bpv * static_cast<double>(vertices) / 8.0)));
+    const auto bytes =
+        std::min(stream_bytes, static_cast<std::uint64_t>(std::floor(bpv * static_cast<double>(vertices) / 8.0)));
     if (bytes > 0 && (ladder.empty() || bytes != ladder.back())) ladder.push_back(bytes);
   }
   return ladder;
@@ -335,8 +336,8 @@ std::string gnuplot_script(const RdRun& run, const std::string& input, const std
     blocks << "$d" << series << " << EOD\n";
     for (auto [x, y] : points) blocks << general(x, 9) << ' ' << fixed(y, 6) << '\n';
     blocks << "EOD\n";
-    plots << (series == 0 ? "plot " : ", \\\n     ") << "$d" << series << " using 1:2 with " << style
-          << " title " << gnuplot_quote(title);
+    plots << (series == 0 ? "plot " : ", \\\n     ") << "$d" << series << " using 1:2 with " << style << " title "
+          << gnuplot_quote(title);
     ++series;
   };
   for (const std::string& codec : codecs) {
@@ -354,8 +355,9 @@ std::string gnuplot_script(const RdRun& run, const std::string& input, const std
   std::ostringstream script;
   script << "set terminal svg size 900,600 dynamic noenhanced font 'sans,12' background rgb 'white'\n"
          << "set output " << gnuplot_quote(svg_path) << '\n'
-         << "set title " << gnuplot_quote(fs::path(input).filename().string() + ": rate-distortion (V = " +
-                                          std::to_string(run.vertices) + " referenced vertices)")
+         << "set title "
+         << gnuplot_quote(fs::path(input).filename().string() +
+                          ": rate-distortion (V = " + std::to_string(run.vertices) + " referenced vertices)")
          << '\n'
          << "set xlabel 'bits per vertex (8 bytes / V)'\n"
          << "set ylabel 'PSNR (dB)'\n"
@@ -381,7 +383,8 @@ bool write_svg(RdRun& run, const std::string& input, const std::string& dir, con
   }
   const std::string script_path = temps.make(dir, "rd.gp");
   const std::string log = temps.make(dir, "gnuplot.log");
-  Status written = write_file_atomic(script_path, {reinterpret_cast<const std::uint8_t*>(script.data()), script.size()});
+  Status written =
+      write_file_atomic(script_path, {reinterpret_cast<const std::uint8_t*>(script.data()), script.size()});
   const int rc = written.ok() ? run_shell("gnuplot " + shell_quote(script_path), log) : -1;
   std::error_code ec;
   if (rc == 0) fs::rename(svg_temp, svg, ec);
@@ -488,9 +491,8 @@ int run_rd(const RdArgs& args) {
       nlohmann::json points = nlohmann::json::array();
       for (const PaperPoint& p : kPaperDinosaur)
         points.push_back({{"bytes", p.bytes}, {"bpv", run.bpv(p.bytes)}, {"psnr_db", p.psnr_db}});
-      document["paper"] = {{"source", "Khodakovsky-Guskov 2003"},
-                           {"paper_vertices", kPaperDinosaurVertices},
-                           {"points", points}};
+      document["paper"] = {
+          {"source", "Khodakovsky-Guskov 2003"}, {"paper_vertices", kPaperDinosaurVertices}, {"points", points}};
     }
     print_json(document);
     return kExitOk;

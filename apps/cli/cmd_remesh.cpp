@@ -50,7 +50,8 @@ int run_remesh(RemeshArgs args) {
   }
   if (!written.ok()) return report_write_error(written);
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  progress.stage("remesh: measuring the remesh against the input (" + std::to_string(args.metric_samples) + " samples)");
+  progress.stage("remesh: measuring the remesh against the input (" + std::to_string(args.metric_samples) +
+                 " samples)");
   auto metric_start = std::chrono::steady_clock::now();
   MetricOptions metric_options;
   metric_options.samples = args.metric_samples;

@@ -55,9 +55,11 @@ int run(int argc, char** argv) {
   add(nmc::cli::add_info_command, "info", "Print a mesh's counts, topology and bounding box");
   add(nmc::cli::add_metric_command, "metric", "METRO-style error between two meshes (A is the reference)");
   add(nmc::cli::add_remesh_command, "remesh", "Normal remesh of a mesh (.nrm for encode, or a mesh to view)");
-  add(nmc::cli::add_encode_command, "encode", "Compress a mesh (remesh + wavelets + zerotrees), or a .nrm remesh, to a progressive .nmc stream");
+  add(nmc::cli::add_encode_command, "encode",
+      "Compress a mesh (remesh + wavelets + zerotrees), or a .nrm remesh, to a progressive .nmc stream");
   add(nmc::cli::add_decode_command, "decode", "Decode a .nmc stream, or its first bytes, to a mesh");
-  add(nmc::cli::add_rd_command, "rd", "Rate-distortion curves of a mesh: nmc (Butterfly, Loop) and peers, rd.csv + rd.svg");
+  add(nmc::cli::add_rd_command, "rd",
+      "Rate-distortion curves of a mesh: nmc (Butterfly, Loop) and peers, rd.csv + rd.svg");
 
   try {
     app.parse(argc, argv);

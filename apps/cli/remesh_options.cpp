@@ -7,8 +7,9 @@ namespace nmc::cli {
 
 void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string& prefix) {
   app.add_option("--base-vertices", options.base_vertices,
-                 prefix + "base mesh size (0: automatic: the best of several sizes around sqrt(V), measured; "
-                          "with or without base relaxation, measured)")
+                 prefix +
+                     "base mesh size (0: automatic: the best of several sizes around sqrt(V), measured; "
+                     "with or without base relaxation, measured)")
       ->check(CLI::Range(std::size_t{0}, std::size_t{1} << 24))
       ->capture_default_str();
   app.add_option("--levels", options.levels, prefix + "maximum refinement depth")
@@ -22,8 +23,9 @@ void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string
       ->capture_default_str();
   app.add_flag_function(
       "--no-fit", [&options](std::int64_t) { options.fit = false; },
-      prefix + "keep every vertex where piercing put it (on the input): no least-squares normal offsets of the "
-               "free vertices");
+      prefix +
+          "keep every vertex where piercing put it (on the input): no least-squares normal offsets of the "
+          "free vertices");
   app.add_flag_function(
       "--no-unfold", [&options](std::int64_t) { options.unfold = false; },
       prefix + "no fold repair: leave a new vertex where piercing or its fallback put it even if it turns faces over");
@@ -37,9 +39,10 @@ void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string
          [&options](const std::string& value) {
            options.base_choice = value == "remesh" ? BaseChoice::Remesh : BaseChoice::Coding;
          },
-         prefix + "automatic base size: remesh (the closest remesh of 0.2 ... 7.0 x sqrt(V), measured; of the "
-                  "five closest within 1 dB, the one with the fewest flipped faces) or "
-                  "coding (what suits low rates: 0.2 ... 1.3 x sqrt(V), a larger size must be 0.5 dB closer)")
+         prefix +
+             "automatic base size: remesh (the closest remesh of 0.2 ... 7.0 x sqrt(V), measured; of the "
+             "five closest within 1 dB, the one with the fewest flipped faces) or "
+             "coding (what suits low rates: 0.2 ... 1.3 x sqrt(V), a larger size must be 0.5 dB closer)")
       ->check(CLI::IsMember({"remesh", "coding"}))
       ->default_str(base_choice_name(options.base_choice));
 }

@@ -61,12 +61,12 @@ struct StreamParts {
 struct EncodedStream {
   std::vector<std::uint8_t> bytes;
   StreamParts parts;
-  std::uint64_t source_vertices = 0;      // from the surface (0: unknown)
+  std::uint64_t source_vertices = 0;  // from the surface (0: unknown)
   std::uint64_t hierarchy_vertices = 0;
   std::uint64_t base_vertices = 0;
   std::uint64_t base_faces = 0;
   int levels = 0;
-  std::uint64_t coefficients = 0;         // odd vertices (wavelet details) coded
+  std::uint64_t coefficients = 0;  // odd vertices (wavelet details) coded
 };
 
 // Encodes a canonical semi-regular surface. InvalidArgument for bad options,

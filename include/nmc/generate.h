@@ -27,8 +27,7 @@ Result<TriangleMesh> generate_molecule(const MoleculeOptions& options = {});
 // Named shapes (outward-oriented where closed).
 TriangleMesh make_icosahedron(double radius = 1.0);
 TriangleMesh make_icosphere(int subdivisions, double radius = 1.0);  // 10·4^n + 2 vertices
-TriangleMesh make_torus(int major_segments, int minor_segments, double major_radius = 1.0,
-                        double minor_radius = 0.35);
+TriangleMesh make_torus(int major_segments, int minor_segments, double major_radius = 1.0, double minor_radius = 0.35);
 // An open n×n-quad grid on z = 0 in [0, size]², two triangles per quad.
 TriangleMesh make_plane_grid(int n, double size = 1.0);
 // A cylinder with its two ends open (two boundary loops).

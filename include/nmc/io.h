@@ -93,15 +93,13 @@ struct WriteOptions {
 // and "list uchar int vertex_indices", so binary round trips are bit-exact.
 // InvalidMesh if the mesh breaks the reader invariant (an index out of range
 // or a non-finite coordinate): such a file could not be read back.
-Result<std::string> serialize_mesh(const TriangleMesh& mesh, MeshFormat format,
-                                   const WriteOptions& options = {});
+Result<std::string> serialize_mesh(const TriangleMesh& mesh, MeshFormat format, const WriteOptions& options = {});
 
 // Writes a mesh to `path` (format from the extension) atomically: a temporary
 // file in the same directory, then a rename. On failure no file is left and
 // an existing `path` is untouched. Errors: UnsupportedFormat (extension),
 // InvalidMesh (see serialize_mesh), IoError "cannot write <path>: <reason>".
-Status write_mesh(const std::string& path, const TriangleMesh& mesh,
-                  const WriteOptions& options = {});
+Status write_mesh(const std::string& path, const TriangleMesh& mesh, const WriteOptions& options = {});
 
 // The atomic write underneath write_mesh, for any bytes.
 Status write_file_atomic(const std::string& path, std::span<const std::uint8_t> bytes);

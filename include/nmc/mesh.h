@@ -29,9 +29,24 @@ struct Vec3d {
   friend constexpr Vec3d operator*(double s, Vec3d a) { return {s * a.x, s * a.y, s * a.z}; }
   friend constexpr Vec3d operator*(Vec3d a, double s) { return {s * a.x, s * a.y, s * a.z}; }
   friend constexpr Vec3d operator/(Vec3d a, double s) { return {a.x / s, a.y / s, a.z / s}; }
-  constexpr Vec3d& operator+=(Vec3d b) { x += b.x; y += b.y; z += b.z; return *this; }
-  constexpr Vec3d& operator-=(Vec3d b) { x -= b.x; y -= b.y; z -= b.z; return *this; }
-  constexpr Vec3d& operator*=(double s) { x *= s; y *= s; z *= s; return *this; }
+  constexpr Vec3d& operator+=(Vec3d b) {
+    x += b.x;
+    y += b.y;
+    z += b.z;
+    return *this;
+  }
+  constexpr Vec3d& operator-=(Vec3d b) {
+    x -= b.x;
+    y -= b.y;
+    z -= b.z;
+    return *this;
+  }
+  constexpr Vec3d& operator*=(double s) {
+    x *= s;
+    y *= s;
+    z *= s;
+    return *this;
+  }
   friend constexpr bool operator==(Vec3d a, Vec3d b) = default;
 };
 

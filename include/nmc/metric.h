@@ -65,8 +65,7 @@ struct ErrorReport {
 // 1024); InvalidMesh when A or B has no face of positive area, an index out
 // of range or a non-finite referenced coordinate; ResourceLimit when memory
 // runs out. Never throws.
-Result<ErrorReport> measure_error(const TriangleMesh& a, const TriangleMesh& b,
-                                  const MetricOptions& options = {});
+Result<ErrorReport> measure_error(const TriangleMesh& a, const TriangleMesh& b, const MetricOptions& options = {});
 
 // One direction only: distances from samples of `from` to the surface of `to`.
 Result<OneSidedError> measure_one_sided(const TriangleMesh& from, const TriangleMesh& to,

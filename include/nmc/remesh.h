@@ -68,13 +68,13 @@ enum class BaseChoice : std::uint8_t {
 struct RemeshOptions {
   std::size_t base_vertices = 0;  // 0: automatic, as base_choice says; either way relaxed or not, measured
   BaseChoice base_choice = BaseChoice::Coding;
-  int levels = 6;                 // maximum depth J, [1, 12]
-  double max_error = 0;           // stop refining faces below this error (relative to the diagonal); 0: none
-  std::size_t max_vertices = 0;   // vertex budget; 0: 1.49 x the input's referenced vertices
-  bool pierce = true;             // false: every new vertex at its parametric midpoint (MAPS-style remesh)
-  bool fit = true;                // least-squares normal offsets (see above; with pierce only); false: vertices on the input
-  bool unfold = true;             // fold repair: a new vertex that turns its faces over moves (see above; with pierce only)
-  bool untangle = true;           // last: vertices of faces still turned over move along the input (see above; with pierce only)
+  int levels = 6;                // maximum depth J, [1, 12]
+  double max_error = 0;          // stop refining faces below this error (relative to the diagonal); 0: none
+  std::size_t max_vertices = 0;  // vertex budget; 0: 1.49 x the input's referenced vertices
+  bool pierce = true;            // false: every new vertex at its parametric midpoint (MAPS-style remesh)
+  bool fit = true;       // least-squares normal offsets (see above; with pierce only); false: vertices on the input
+  bool unfold = true;    // fold repair: a new vertex that turns its faces over moves (see above; with pierce only)
+  bool untangle = true;  // last: vertices of faces still turned over move along the input (see above; with pierce only)
   // The refinement's fallback threshold, a fraction of the odd vertices its
   // budget allows, [0, 1]: once the non-normal vertices exceed it, a face
   // with a non-normal corner is no longer split (its children would mostly
@@ -82,7 +82,7 @@ struct RemeshOptions {
   // BaseChoice::Remesh also tries thresholds of its own, below this one,
   // when flipped faces remain.
   double refine_fallback_threshold = 1.0;
-  bool quiet = true;              // progress on stderr
+  bool quiet = true;  // progress on stderr
   Status validate() const;
 };
 

@@ -41,9 +41,7 @@ class [[nodiscard]] Status {
   const std::string& message() const { return message_; }
 
   // Returns a copy whose message is "<prefix>: <message>" (adds context).
-  Status with_prefix(const std::string& prefix) const {
-    return ok() ? *this : Status(code_, prefix + ": " + message_);
-  }
+  Status with_prefix(const std::string& prefix) const { return ok() ? *this : Status(code_, prefix + ": " + message_); }
 
  private:
   StatusCode code_ = StatusCode::Ok;
@@ -63,7 +61,7 @@ inline Status internal_error(std::string m) { return {StatusCode::Internal, std:
 template <typename T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : data_(std::move(value)) {}  // NOLINT: implicit by design
+  Result(T value) : data_(std::move(value)) {}        // NOLINT: implicit by design
   Result(Status status) : data_(std::move(status)) {  // NOLINT: implicit by design
     assert(!std::get<Status>(data_).ok() && "Result built from an OK status");
   }
@@ -89,9 +87,9 @@ class [[nodiscard]] Result {
 #define NMC_CONCAT_(a, b) NMC_CONCAT_INNER_(a, b)
 
 // Returns the Status of `expr` from the enclosing function if it is not OK.
-#define NMC_RETURN_IF_ERROR(expr)             \
-  do {                                        \
-    ::nmc::Status nmc_status_ = (expr);       \
+#define NMC_RETURN_IF_ERROR(expr)              \
+  do {                                         \
+    ::nmc::Status nmc_status_ = (expr);        \
     if (!nmc_status_.ok()) return nmc_status_; \
   } while (0)
 
@@ -99,6 +97,6 @@ class [[nodiscard]] Result {
 // moves the value into `lhs` (a declaration or an lvalue).
 #define NMC_ASSIGN_OR_RETURN(lhs, expr) NMC_ASSIGN_OR_RETURN_IMPL_(NMC_CONCAT_(nmc_result_, __LINE__), lhs, expr)
 #define NMC_ASSIGN_OR_RETURN_IMPL_(tmp, lhs, expr) \
-  auto tmp = (expr);                              \
-  if (!tmp.ok()) return tmp.status();             \
+  auto tmp = (expr);                               \
+  if (!tmp.ok()) return tmp.status();              \
   lhs = std::move(tmp).value()

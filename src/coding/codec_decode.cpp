@@ -29,7 +29,8 @@ namespace detail {
 
 Result<ZerotreeLayout> layout_for(const NmcHeader& header, const TriangleMesh& base_connectivity) {
   Result<SemiRegularMesh> mesh = SemiRegularMesh::from_base(base_connectivity);
-  if (!mesh.ok()) return Status(StatusCode::CorruptStream, "nmc: decoded base mesh is invalid: " + mesh.status().message());
+  if (!mesh.ok())
+    return Status(StatusCode::CorruptStream, "nmc: decoded base mesh is invalid: " + mesh.status().message());
   ZerotreeLayout layout;
   layout.depth = header.depth;
   layout.base_bits = header.quantization_bits;
@@ -45,9 +46,9 @@ Result<Reconstruction> reconstruct_stream(const NmcHeader& header, const Triangl
   const int max_level = options.max_level < 0 ? header.depth : options.max_level;
   // The nodes of levels >= max_level are a suffix of the key-ordered list.
   if (max_level < header.depth)
-    values.erase(std::partition_point(values.begin(), values.end(),
-                                      [&](const NodeValue& v) { return v.level < max_level; }),
-                 values.end());
+    values.erase(
+        std::partition_point(values.begin(), values.end(), [&](const NodeValue& v) { return v.level < max_level; }),
+        values.end());
   TriangleMesh base;
   base.triangles = base_connectivity.triangles;
   base.positions = std::move(base_positions);
@@ -99,13 +100,13 @@ Result<Sections> read_sections(std::span<const std::uint8_t> bytes, std::uint64_
     return Status(StatusCode::CorruptStream, "nmc: " + std::to_string(max_bytes) +
                                                  " bytes do not hold the header and base section (" +
                                                  std::to_string(fixed) + " bytes)");
-  Result<TriangleMesh> base = decode_connectivity(bytes.subspan(conn_begin, h.connectivity_bytes),
-                                                  static_cast<std::uint32_t>(h.base_vertices),
-                                                  static_cast<std::uint32_t>(h.base_faces));
+  Result<TriangleMesh> base =
+      decode_connectivity(bytes.subspan(conn_begin, h.connectivity_bytes), static_cast<std::uint32_t>(h.base_vertices),
+                          static_cast<std::uint32_t>(h.base_faces));
   if (!base.ok())  // say where the section lies in the stream
-    return base.status().with_prefix(fixed > conn_begin ? "nmc: bytes " + std::to_string(conn_begin) + "-" +
-                                                              std::to_string(fixed - 1)
-                                                        : "nmc: byte " + std::to_string(conn_begin) + " (an empty base section)");
+    return base.status().with_prefix(fixed > conn_begin
+                                         ? "nmc: bytes " + std::to_string(conn_begin) + "-" + std::to_string(fixed - 1)
+                                         : "nmc: byte " + std::to_string(conn_begin) + " (an empty base section)");
   s.base = std::move(base).value();
   NMC_ASSIGN_OR_RETURN(s.layout, layout_for(h, s.base));
   std::uint64_t present = bytes.size() - fixed;
@@ -125,7 +126,8 @@ Result<DecodedMesh> decode(std::span<const std::uint8_t> bytes, const DecodeOpti
     NMC_ASSIGN_OR_RETURN(Sections s, read_sections(bytes, options.max_bytes));
     const NmcHeader& h = s.parsed.header;
     ZerotreeDecoded zt = decode_zerotree(s.layout, s.payload, s.complete, h.node_budget, false);
-    if (zt.result == RunResult::OverBudget) return Status(StatusCode::CorruptStream, "nmc: more tree nodes than declared");
+    if (zt.result == RunResult::OverBudget)
+      return Status(StatusCode::CorruptStream, "nmc: more tree nodes than declared");
     const double step = h.step();
     std::vector<NodeValue> values =
         collect_values(zt.state, step, h.flags & kFlagLevelWeighting, h.flags & kFlagTangentWeighting);
@@ -135,7 +137,7 @@ Result<DecodedMesh> decode(std::span<const std::uint8_t> bytes, const DecodeOpti
     // grows (they would otherwise add to the decoder's peak heap).
     zt.state = ZerotreeState{};
     NMC_ASSIGN_OR_RETURN(Reconstruction r, reconstruct_stream(h, s.base, std::move(values), std::move(base), options,
-                                                                zt.planes_completed));
+                                                              zt.planes_completed));
     DecodedMesh out;
     out.mesh = std::move(r.mesh);
     const std::uint64_t fixed = s.parsed.header_bytes + h.connectivity_bytes;
@@ -164,7 +166,8 @@ Result<StreamInfo> inspect_impl(std::span<const std::uint8_t> bytes, bool payloa
       parsed = s.parsed;
       payload_present = s.payload.size();
       zt = decode_zerotree(s.layout, s.payload, s.complete, s.parsed.header.node_budget, true);
-      if (zt.result == RunResult::OverBudget) return Status(StatusCode::CorruptStream, "nmc: more tree nodes than declared");
+      if (zt.result == RunResult::OverBudget)
+        return Status(StatusCode::CorruptStream, "nmc: more tree nodes than declared");
     } else {
       NMC_ASSIGN_OR_RETURN(parsed, read_header(bytes));
       payload_present = bytes.size() - parsed.header_bytes - parsed.header.connectivity_bytes;

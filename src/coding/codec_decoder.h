@@ -16,14 +16,10 @@ namespace nmc::detail {
 // has checked that the byte is a CodecTransform.
 inline WaveletTransform wavelet_transform(CodecTransform transform) {
   switch (transform) {
-    case CodecTransform::Loop:
-      return WaveletTransform::Loop;
-    case CodecTransform::LoopQuarter:
-      return WaveletTransform::LoopQuarter;
-    case CodecTransform::LoopUnlifted:
-      return WaveletTransform::LoopUnlifted;
-    case CodecTransform::Butterfly:
-      break;
+    case CodecTransform::Loop: return WaveletTransform::Loop;
+    case CodecTransform::LoopQuarter: return WaveletTransform::LoopQuarter;
+    case CodecTransform::LoopUnlifted: return WaveletTransform::LoopUnlifted;
+    case CodecTransform::Butterfly: break;
   }
   return WaveletTransform::Butterfly;
 }

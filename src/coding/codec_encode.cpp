@@ -53,15 +53,15 @@ void float_bbox(const std::vector<Vec3d>& points, NmcHeader& h) {
 }  // namespace
 
 Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const EncodeOptions& options,
-                                     std::vector<EncoderCheckpoint>* checkpoints,
-                                     const DecodeOptions& decode_options) {
+                                     std::vector<EncoderCheckpoint>* checkpoints, const DecodeOptions& decode_options) {
   NMC_RETURN_IF_ERROR(options.validate());
   const SemiRegularMesh& mesh = surface.mesh;
   if (surface.positions.size() != mesh.num_vertices())
     return invalid_mesh("encode: " + std::to_string(surface.positions.size()) + " positions for " +
                         std::to_string(mesh.num_vertices()) + " vertices");
   for (const Vec3d& p : surface.positions)
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return invalid_mesh("encode: non-finite position");
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      return invalid_mesh("encode: non-finite position");
   if (mesh.depth() > kMaxDepth) return resource_limit("encode: too many levels");
   const std::vector<std::size_t> offsets = level_vertex_offsets(mesh);
   for (std::uint32_t v = 0; v < mesh.num_vertices(); ++v)
@@ -118,8 +118,12 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
   // round() and the clamp are odd functions, so the tangential sign flip of
   // the trees commutes with them.
   const double pi_max = static_cast<double>((1u << kMaxTopPlane) - 1);
-  auto weight = [&](int level, int c) { return detail_weight(level, c, options.level_weighting, options.tangent_weighting); };
-  auto quantize = [&](double x, int level, int c) { return std::clamp(std::round(x * weight(level, c) / step), -pi_max, pi_max); };
+  auto weight = [&](int level, int c) {
+    return detail_weight(level, c, options.level_weighting, options.tangent_weighting);
+  };
+  auto quantize = [&](double x, int level, int c) {
+    return std::clamp(std::round(x * weight(level, c) / step), -pi_max, pi_max);
+  };
   auto dequantize = [&](double q, int level, int c) { return q * step / weight(level, c); };
   // Closed loop: details against the decoder's reconstruction of the
   // quantized coarser levels (wavelet.h), so that with Butterfly every coded
@@ -130,13 +134,14 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
       for (int c = 0; c < 3; ++c)
         scale_decoded[own_of[d]][c] =
             bbox_min[c] + static_cast<double>(zin.base_q[3 * std::size_t{d} + static_cast<std::size_t>(c)]) * step;
-    NMC_ASSIGN_OR_RETURN(coefficients.details, closed_loop_details(mesh, surface.positions, coefficients, transform, scale_decoded,
-                                                           [&](std::uint32_t, int level, Vec3d d) {
-                                                             Vec3d q;
-                                                             for (int c = 0; c < 3; ++c)
-                                                               q[c] = dequantize(quantize(d[c], level, c), level, c);
-                                                             return q;
-                                                           }));
+    NMC_ASSIGN_OR_RETURN(coefficients.details,
+                         closed_loop_details(mesh, surface.positions, coefficients, transform, scale_decoded,
+                                             [&](std::uint32_t, int level, Vec3d d) {
+                                               Vec3d q;
+                                               for (int c = 0; c < 3; ++c)
+                                                 q[c] = dequantize(quantize(d[c], level, c), level, c);
+                                               return q;
+                                             }));
   }
 
   // Edge trees: decoder roots, followed through the encoder's hierarchy.
@@ -146,8 +151,9 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
   std::unordered_map<std::uint64_t, EdgeRef> own_edges;
   for (std::uint32_t f = 0; f < mesh.num_faces(0); ++f)
     for (int k = 0; k < 3; ++k)
-      own_edges[directed_edge_key(mesh.corners(0, f)[static_cast<std::size_t>(k)], mesh.corners(0, f)[static_cast<std::size_t>((k + 1) % 3)])] =
-          {f, static_cast<std::uint8_t>(k)};
+      own_edges[directed_edge_key(mesh.corners(0, f)[static_cast<std::size_t>(k)],
+                                  mesh.corners(0, f)[static_cast<std::size_t>((k + 1) % 3)])] = {
+          f, static_cast<std::uint8_t>(k)};
   EncoderTree tree;
   struct Pending {
     TreeEdge edge;
@@ -264,8 +270,9 @@ Result<EncodedStream> encode_surface(const SemiRegularSurface& surface, const En
       EncoderCheckpoint e;
       e.stream_bytes = fixed + std::min<std::uint64_t>(cp.bytes, payload.size());
       e.plane = cp.plane;
-      NMC_ASSIGN_OR_RETURN(Reconstruction r, reconstruct_stream(h, connectivity.decoded, std::move(cp.values),
-                                                                std::move(cp.base), decode_options, cp.planes_completed));
+      NMC_ASSIGN_OR_RETURN(Reconstruction r,
+                           reconstruct_stream(h, connectivity.decoded, std::move(cp.values), std::move(cp.base),
+                                              decode_options, cp.planes_completed));
       e.mesh = std::move(r.mesh);
       checkpoints->push_back(std::move(e));
     }

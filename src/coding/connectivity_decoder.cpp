@@ -36,7 +36,8 @@ Result<TriangleMesh> decode_connectivity(std::span<const std::uint8_t> bytes, st
   // byte the coder has read up to.
   auto where = [&](const std::string& m) {
     const std::uint64_t byte = std::min<std::uint64_t>(coder.position(), bytes.size());
-    return corrupt("face " + std::to_string(decoded.size()) + ", byte " + std::to_string(byte) + " of the section: " + m);
+    return corrupt("face " + std::to_string(decoded.size()) + ", byte " + std::to_string(byte) +
+                   " of the section: " + m);
   };
   auto fresh = [&]() -> Result<std::uint32_t> {
     if (is_dummy.size() >= max_vertices) return where("more vertices than declared");
@@ -99,8 +100,8 @@ Result<TriangleMesh> decode_connectivity(std::span<const std::uint8_t> bytes, st
   std::uint32_t next_real = 0;
   for (std::size_t d = 0; d < is_dummy.size(); ++d)
     if (!is_dummy[d]) real_id[d] = next_real++;
-  if (next_real != vertices) return corrupt("decoded " + std::to_string(next_real) + " vertices, declared " +
-                                            std::to_string(vertices));
+  if (next_real != vertices)
+    return corrupt("decoded " + std::to_string(next_real) + " vertices, declared " + std::to_string(vertices));
   TriangleMesh mesh;
   mesh.positions.resize(vertices);
   for (const Triangle& t : decoded) {

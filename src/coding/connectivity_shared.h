@@ -82,8 +82,8 @@ class ActiveBoundary {
   void zip(std::uint32_t x, std::uint32_t y);
 
   std::vector<HalfEdge> edges_;
-  std::unordered_map<std::uint64_t, std::uint32_t> live_;    // (from, to) -> id, live only
-  std::vector<std::vector<std::uint32_t>> out_of_;           // live outgoing half-edges per vertex
+  std::unordered_map<std::uint64_t, std::uint32_t> live_;  // (from, to) -> id, live only
+  std::vector<std::vector<std::uint32_t>> out_of_;         // live outgoing half-edges per vertex
 };
 
 // Bits needed to code a value in [0, n): ceil(log2 n), 0 for n <= 1.

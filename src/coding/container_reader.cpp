@@ -16,7 +16,9 @@ Status corrupt(const std::string& m) { return {StatusCode::CorruptStream, "nmc: 
 Status corrupt_at(std::size_t offset, const std::string& m) {
   return corrupt("byte " + std::to_string(offset) + ": " + m);
 }
-std::string range(std::uint64_t lo, std::uint64_t hi) { return " out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"; }
+std::string range(std::uint64_t lo, std::uint64_t hi) {
+  return " out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+}
 
 bool get_varint(std::span<const std::uint8_t> bytes, std::size_t& pos, std::uint64_t& v) {
   v = 0;
@@ -39,8 +41,8 @@ float get_f32(std::span<const std::uint8_t> bytes, std::size_t pos) {
 }  // namespace
 
 double NmcHeader::step() const {
-  const double size = std::max({static_cast<double>(bbox_size[0]), static_cast<double>(bbox_size[1]),
-                                static_cast<double>(bbox_size[2])});
+  const double size = std::max(
+      {static_cast<double>(bbox_size[0]), static_cast<double>(bbox_size[1]), static_cast<double>(bbox_size[2])});
   return (size > 0 ? size : 1.0) / static_cast<double>(1u << quantization_bits);
 }
 
@@ -48,8 +50,8 @@ Result<ParsedHeader> read_header(std::span<const std::uint8_t> bytes) {
   if (bytes.size() < 4 || std::memcmp(bytes.data(), kNmcMagic, 4) != 0)
     return parse_error("nmc: not a .nmc stream (bad magic)");
   if (bytes.size() < kFixedHeaderBytes)
-    return corrupt("truncated header: " + std::to_string(bytes.size()) + " of its " + std::to_string(kFixedHeaderBytes) +
-                   " fixed bytes");
+    return corrupt("truncated header: " + std::to_string(bytes.size()) + " of its " +
+                   std::to_string(kFixedHeaderBytes) + " fixed bytes");
   ParsedHeader out;
   NmcHeader& h = out.header;
   h.version_major = bytes[4];
@@ -73,8 +75,8 @@ Result<ParsedHeader> read_header(std::span<const std::uint8_t> bytes) {
     return corrupt_at(9, std::string("unknown flags ") + flags);
   }
   if (h.top_plane < -1 || h.top_plane > kMaxTopPlane)
-    return corrupt_at(10, "top plane " + std::to_string(h.top_plane) + " out of range [-1, " +
-                              std::to_string(kMaxTopPlane) + "]");
+    return corrupt_at(
+        10, "top plane " + std::to_string(h.top_plane) + " out of range [-1, " + std::to_string(kMaxTopPlane) + "]");
   if (h.depth == 0 && h.top_plane != -1) return corrupt_at(10, "details without levels (depth 0)");
   if (bytes[11] != 0) return corrupt_at(11, "reserved byte not zero");
   for (int i = 0; i < 3; ++i) {
@@ -85,12 +87,13 @@ Result<ParsedHeader> read_header(std::span<const std::uint8_t> bytes) {
       return corrupt_at(12 + 4 * static_cast<std::size_t>(i), "bounding box not finite");
   }
   std::size_t pos = kFixedHeaderBytes;
-  std::uint64_t* fields[] = {&h.source_vertices, &h.hierarchy_vertices, &h.base_vertices, &h.base_faces,
-                             &h.connectivity_bytes, &h.node_budget, &h.payload_bytes};
+  std::uint64_t* fields[] = {&h.source_vertices,    &h.hierarchy_vertices, &h.base_vertices, &h.base_faces,
+                             &h.connectivity_bytes, &h.node_budget,        &h.payload_bytes};
   std::size_t starts[std::size(fields)] = {};
   for (std::size_t i = 0; i < std::size(fields); ++i) {
     starts[i] = pos;
-    if (!get_varint(bytes, pos, *fields[i])) return corrupt_at(starts[i], "truncated header (a count runs past the end)");
+    if (!get_varint(bytes, pos, *fields[i]))
+      return corrupt_at(starts[i], "truncated header (a count runs past the end)");
   }
   out.header_bytes = pos;
   if (h.base_vertices < 3 || h.base_vertices > kMaxBaseVertices)
@@ -103,8 +106,7 @@ Result<ParsedHeader> read_header(std::span<const std::uint8_t> bytes) {
                                std::to_string(h.connectivity_bytes) + " bytes");
   if (h.base_faces > kMaxSymbolsPerByte * (h.connectivity_bytes + 8))
     return corrupt_at(starts[3], "base face count larger than its section can hold");
-  if (h.base_vertices > 3 * h.base_faces)
-    return corrupt_at(starts[2], "more base vertices than the faces can use");
+  if (h.base_vertices > 3 * h.base_faces) return corrupt_at(starts[2], "more base vertices than the faces can use");
   const std::uint64_t roots = 9 * h.base_faces;  // 3 components x at most 3F edges
   if (h.node_budget > kMaxNodeBudget || h.node_budget > roots + 4 * kMaxSymbolsPerByte * h.payload_bytes)
     return corrupt_at(starts[5], "node budget larger than the payload can justify");

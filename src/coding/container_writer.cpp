@@ -31,8 +31,8 @@ std::vector<std::uint8_t> write_header(const NmcHeader& h) {
   out.push_back(0);
   for (float f : h.bbox_min) put_f32(out, f);
   for (float f : h.bbox_size) put_f32(out, f);
-  for (std::uint64_t v : {h.source_vertices, h.hierarchy_vertices, h.base_vertices, h.base_faces,
-                          h.connectivity_bytes, h.node_budget, h.payload_bytes})
+  for (std::uint64_t v : {h.source_vertices, h.hierarchy_vertices, h.base_vertices, h.base_faces, h.connectivity_bytes,
+                          h.node_budget, h.payload_bytes})
     put_varint(out, v);
   return out;
 }

@@ -74,7 +74,8 @@ class TreeGrower {
     NMC_ASSIGN_OR_RETURN(TreeEdge p, locate(parent));
     if (slot <= 1) {
       const EdgeRef l = tree_side(mesh_, level - 1, p, 0), r = tree_side(mesh_, level - 1, p, 1);
-      const bool any = (l.valid() && mesh_.is_split(level - 1, l.face)) || (r.valid() && mesh_.is_split(level - 1, r.face));
+      const bool any =
+          (l.valid() && mesh_.is_split(level - 1, l.face)) || (r.valid() && mesh_.is_split(level - 1, r.face));
       if (!any) NMC_RETURN_IF_ERROR(split_side(level - 1, p, 0, true));
     } else {
       const int side = slot - 2;
@@ -171,10 +172,11 @@ Status refine_by_flatness(SemiRegularMesh& mesh, std::vector<Vec3d>& positions, 
       for (int k = 0; k < 3; ++k) {
         const std::uint32_t g = mesh.neighbor(level, f, k);
         const bool shared = g != kNoIndex && candidate[g];
-        if (shared && g < f) continue;  // measured from g
+        if (shared && g < f) continue;                            // measured from g
         if (is_marked[f] && (!shared || is_marked[g])) continue;  // nothing left to decide
         const Vec3d p = butterfly_predict(mesh, level, {f, static_cast<std::uint8_t>(k)}, positions, scratch);
-        const Vec3d mid = 0.5 * (positions[t[static_cast<std::size_t>(k)]] + positions[t[static_cast<std::size_t>(next3(k))]]);
+        const Vec3d mid =
+            0.5 * (positions[t[static_cast<std::size_t>(k)]] + positions[t[static_cast<std::size_t>(next3(k))]]);
         if (norm(p - mid) > in.flatness_abs) {
           is_marked[f] = true;
           if (shared) is_marked[g] = true;

@@ -27,19 +27,19 @@ namespace nmc::detail {
 struct NodeValue {
   std::uint32_t link = 0;  // level 0: the root index (base edge); else the parent's position in the list
   std::uint8_t level = 0;
-  std::uint8_t slot = 0;   // the child slot under the parent (edge_tree.h): index = 4 * parent index + slot
-  bool coded = false;      // some component is significant (value may still be 0)
-  Vec3d value;             // frame components (n, t1, t2), model units
+  std::uint8_t slot = 0;  // the child slot under the parent (edge_tree.h): index = 4 * parent index + slot
+  bool coded = false;     // some component is significant (value may still be 0)
+  Vec3d value;            // frame components (n, t1, t2), model units
 };
 
 struct ReconstructionInput {
   const TriangleMesh* base = nullptr;  // decoded base: connectivity + level-0 (scale) points
   WaveletTransform transform = WaveletTransform::Butterfly;
-  std::vector<NodeValue> nodes;        // a node list as collect_values() gives (checked inside)
-  double flatness_abs = 0;             // split a leaf while its Butterfly offset exceeds this (<= 0: off)
-  bool interpolating_flatness = false; // the flatness pass keeps its Butterfly predictions (no second transform)
-  int max_level = 0;                   // no face finer than this level
-  std::uint64_t max_faces = 0;         // flatness stops before a level would exceed this many faces
+  std::vector<NodeValue> nodes;         // a node list as collect_values() gives (checked inside)
+  double flatness_abs = 0;              // split a leaf while its Butterfly offset exceeds this (<= 0: off)
+  bool interpolating_flatness = false;  // the flatness pass keeps its Butterfly predictions (no second transform)
+  int max_level = 0;                    // no face finer than this level
+  std::uint64_t max_faces = 0;          // flatness stops before a level would exceed this many faces
 };
 
 struct Reconstruction {

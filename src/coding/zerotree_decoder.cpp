@@ -114,7 +114,8 @@ std::vector<NodeValue> collect_values(const ZerotreeState& state, double step, b
         if (n.first_child != kNoNode) children = std::max(children, static_cast<int>(n.num_children));
         if (n.lsp == kNoNode) continue;
         const LspEntry& e = state.comp[c].lsp[n.lsp];
-        const double magnitude = estimate(e.mag, e.plane) * step / detail_weight(e.level, c, weighting, tangent_weighting);
+        const double magnitude =
+            estimate(e.mag, e.plane) * step / detail_weight(e.level, c, weighting, tangent_weighting);
         out.value[c] = e.negative ? -magnitude : magnitude;
         out.coded = true;
       }

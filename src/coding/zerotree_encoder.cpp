@@ -115,7 +115,7 @@ class EncoderIo {
   ZerotreeState& state_;
   ZerotreeEncoded& out_;
   ArithEncoder coder_;
-  int planes_ = 0;  // end_of_plane() calls so far
+  int planes_ = 0;                                           // end_of_plane() calls so far
   std::array<std::vector<std::uint32_t>, kComponents> enc_;  // materialized node -> tree node
   std::vector<std::pair<std::uint64_t, int>> targets_;
   std::size_t next_target_ = 0;

@@ -15,7 +15,7 @@ namespace nmc::detail {
 // the encoder's hierarchy), reached from the roots through the potential
 // slots; kNoNode where the potential node is a virtual zero.
 struct EncoderTree {
-  std::vector<std::uint32_t> root_node;               // per root
+  std::vector<std::uint32_t> root_node;                // per root
   std::vector<std::array<std::uint32_t, 4>> children;  // per tree node, by slot
   std::array<std::vector<std::int32_t>, kComponents> q;
   std::array<std::vector<std::uint32_t>, kComponents> max_d, max_l;  // over D(e), over L(e)

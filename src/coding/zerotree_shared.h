@@ -52,9 +52,9 @@ inline constexpr std::uint32_t kNoNode = 0xffffffffu;
 // array is kept small. A node's index in the potential tree is not stored:
 // collect_values() recomputes it while walking from the roots.
 struct ZtNode {
-  std::uint32_t parent = kNoNode;      // materialized parent (same component)
-  std::uint32_t first_child = kNoNode; // children are consecutive
-  std::uint32_t lsp = kNoNode;         // its LSP entry once significant
+  std::uint32_t parent = kNoNode;       // materialized parent (same component)
+  std::uint32_t first_child = kNoNode;  // children are consecutive
+  std::uint32_t lsp = kNoNode;          // its LSP entry once significant
   std::uint8_t level = 0;
   std::uint8_t boundary : 1 = 0;
   std::uint8_t significant : 1 = 0;
@@ -71,9 +71,9 @@ static_assert(sizeof(ZtNode) == 16);
 // plane) streams through one array instead of gathering from the nodes.
 struct LspEntry {
   std::uint32_t node = 0;
-  std::uint32_t mag = 0;     // known magnitude bits (integer units)
-  std::int8_t plane = 0;     // lowest known plane
-  std::uint8_t level = 0;    // copy of the node's level (refinement context)
+  std::uint32_t mag = 0;   // known magnitude bits (integer units)
+  std::int8_t plane = 0;   // lowest known plane
+  std::uint8_t level = 0;  // copy of the node's level (refinement context)
   std::uint8_t negative = 0;
 };
 
@@ -102,9 +102,9 @@ struct ComponentState {
 };
 
 struct ZerotreeLayout {
-  int depth = 0;            // J: odd vertices exist at levels 1..J, edge levels 0..J-1
-  int base_bits = 0;        // bits per base coordinate
-  int top_plane = -1;       // highest zerotree plane (-1: all details zero)
+  int depth = 0;       // J: odd vertices exist at levels 1..J, edge levels 0..J-1
+  int base_bits = 0;   // bits per base coordinate
+  int top_plane = -1;  // highest zerotree plane (-1: all details zero)
   std::uint32_t base_vertices = 0;
   std::vector<std::uint8_t> root_boundary;  // per root (base edge)
 };
@@ -305,7 +305,9 @@ inline double estimate(std::uint32_t mag, int plane) {
 
 // Level weight: details of edge level j are multiplied by 2^-j before
 // quantization when weighting is on.
-inline double level_weight(int level, bool weighting) { return weighting ? 1.0 / static_cast<double>(1u << level) : 1.0; }
+inline double level_weight(int level, bool weighting) {
+  return weighting ? 1.0 / static_cast<double>(1u << level) : 1.0;
+}
 
 // Component weight: the tangential components (1, 2) of a detail are
 // multiplied by 1/2 before quantization when tangent weighting is on. A

@@ -52,7 +52,8 @@ Result<TriangleMesh> parse_obj(std::span<const std::uint8_t> bytes) {
       for (std::string_view token = cursor.next_token(); !token.empty(); token = cursor.next_token()) {
         if (n == 7) return cursor.error("too many values in a 'v' record");
         const NumberParse parsed = parse_double(token, values[n]);
-        if (parsed == NumberParse::OutOfRange) return cursor.error("coordinate " + quote_token(token) + " out of range");
+        if (parsed == NumberParse::OutOfRange)
+          return cursor.error("coordinate " + quote_token(token) + " out of range");
         if (parsed != NumberParse::Ok) return cursor.error("invalid coordinate " + quote_token(token));
         ++n;
       }
@@ -79,7 +80,8 @@ Result<TriangleMesh> parse_obj(std::span<const std::uint8_t> bytes) {
           const std::string_view rest = token.substr(slash + 1);
           const std::size_t slash2 = rest.find('/');
           const std::string_view texture_part = rest.substr(0, slash2);
-          const std::string_view normal_part = slash2 == std::string_view::npos ? std::string_view() : rest.substr(slash2 + 1);
+          const std::string_view normal_part =
+              slash2 == std::string_view::npos ? std::string_view() : rest.substr(slash2 + 1);
           if (!is_optional_index(texture_part) || !is_optional_index(normal_part) ||
               normal_part.find('/') != std::string_view::npos ||
               (slash2 != std::string_view::npos && normal_part.empty())) {

@@ -38,8 +38,8 @@ Result<TriangleMesh> parse_off(std::span<const std::uint8_t> bytes) {
   const std::string_view magic = cursor.next_token();
   if (magic != "OFF") {
     if (magic.size() > 3 && magic.substr(magic.size() - 3) == "OFF") {
-      return unsupported_format("off: line " + std::to_string(cursor.line_number()) +
-                                ": unsupported OFF variant " + quote_token(magic) + " (only plain OFF is read)");
+      return unsupported_format("off: line " + std::to_string(cursor.line_number()) + ": unsupported OFF variant " +
+                                quote_token(magic) + " (only plain OFF is read)");
     }
     return cursor.error("missing 'OFF' header, found " + quote_token(magic));
   }
@@ -60,8 +60,8 @@ Result<TriangleMesh> parse_off(std::span<const std::uint8_t> bytes) {
                         " bytes left in the file");
   }
   if (vertex_count > std::numeric_limits<std::uint32_t>::max()) {
-    return resource_limit("off: line " + std::to_string(cursor.line_number()) + ": " +
-                          std::to_string(vertex_count) + " vertices exceed the 32-bit index range");
+    return resource_limit("off: line " + std::to_string(cursor.line_number()) + ": " + std::to_string(vertex_count) +
+                          " vertices exceed the 32-bit index range");
   }
 
   TriangleMesh mesh;
@@ -70,8 +70,8 @@ Result<TriangleMesh> parse_off(std::span<const std::uint8_t> bytes) {
 
   for (std::uint64_t v = 0; v < vertex_count; ++v) {
     if (!cursor.next_content_line()) {
-      return cursor.error("unexpected end of file after " + std::to_string(v) + " of " +
-                          std::to_string(vertex_count) + " vertices");
+      return cursor.error("unexpected end of file after " + std::to_string(v) + " of " + std::to_string(vertex_count) +
+                          " vertices");
     }
     Vec3d p;
     for (int axis = 0; axis < 3; ++axis) {
@@ -93,8 +93,8 @@ Result<TriangleMesh> parse_off(std::span<const std::uint8_t> bytes) {
   const std::uint64_t n_vertices = vertex_count;
   for (std::uint64_t f = 0; f < face_count; ++f) {
     if (!cursor.next_content_line()) {
-      return cursor.error("unexpected end of file after " + std::to_string(f) + " of " +
-                          std::to_string(face_count) + " faces");
+      return cursor.error("unexpected end of file after " + std::to_string(f) + " of " + std::to_string(face_count) +
+                          " faces");
     }
     const std::string_view count_token = cursor.next_token();
     std::uint64_t corners = 0;

@@ -32,11 +32,21 @@ struct PlyTypeName {
   PlyType type;
 };
 constexpr std::array<PlyTypeName, 16> kTypeNames = {{
-    {"char", PlyType::Int8},     {"int8", PlyType::Int8},      {"uchar", PlyType::Uint8},
-    {"uint8", PlyType::Uint8},   {"short", PlyType::Int16},    {"int16", PlyType::Int16},
-    {"ushort", PlyType::Uint16}, {"uint16", PlyType::Uint16},  {"int", PlyType::Int32},
-    {"int32", PlyType::Int32},   {"uint", PlyType::Uint32},    {"uint32", PlyType::Uint32},
-    {"float", PlyType::Float32}, {"float32", PlyType::Float32}, {"double", PlyType::Float64},
+    {"char", PlyType::Int8},
+    {"int8", PlyType::Int8},
+    {"uchar", PlyType::Uint8},
+    {"uint8", PlyType::Uint8},
+    {"short", PlyType::Int16},
+    {"int16", PlyType::Int16},
+    {"ushort", PlyType::Uint16},
+    {"uint16", PlyType::Uint16},
+    {"int", PlyType::Int32},
+    {"int32", PlyType::Int32},
+    {"uint", PlyType::Uint32},
+    {"uint32", PlyType::Uint32},
+    {"float", PlyType::Float32},
+    {"float32", PlyType::Float32},
+    {"double", PlyType::Float64},
     {"float64", PlyType::Float64},
 }};
 
@@ -74,8 +84,8 @@ enum class Role { Skip, X, Y, Z, FaceIndices };
 struct Property {
   std::string name;
   bool is_list = false;
-  PlyType type = PlyType::Float32;        // value type (item type for lists)
-  PlyType count_type = PlyType::Uint8;    // lists only
+  PlyType type = PlyType::Float32;      // value type (item type for lists)
+  PlyType count_type = PlyType::Uint8;  // lists only
   Role role = Role::Skip;
 };
 
@@ -110,8 +120,7 @@ Result<Header> parse_header(std::span<const std::uint8_t> bytes) {
     if (pos >= bytes.size()) return header_error(header.lines, "missing end_header");
     // The last header line may lack its newline when no data follows.
     const void* newline = std::memchr(data + pos, '\n', bytes.size() - pos);
-    const std::size_t end =
-        newline ? static_cast<std::size_t>(static_cast<const char*>(newline) - data) : bytes.size();
+    const std::size_t end = newline ? static_cast<std::size_t>(static_cast<const char*>(newline) - data) : bytes.size();
     ++header.lines;
     TextCursor line(bytes.subspan(0, end), kFormat, '\0', pos, header.lines);
     line.next_content_line();
@@ -207,7 +216,9 @@ Status resolve_header(Header& header, std::uint64_t data_bytes) {
         for (Property& property : element.properties) {
           if (property.name == axes[static_cast<std::size_t>(axis)] && !found) found = &property;
         }
-        if (!found) return header_error(element.line, "vertex element has no property '" + std::string(axes[static_cast<std::size_t>(axis)]) + "'");
+        if (!found)
+          return header_error(element.line, "vertex element has no property '" +
+                                                std::string(axes[static_cast<std::size_t>(axis)]) + "'");
         if (found->is_list) return header_error(element.line, "vertex property '" + found->name + "' is a list");
         found->role = axis == 0 ? Role::X : (axis == 1 ? Role::Y : Role::Z);
       }
@@ -333,9 +344,8 @@ Status byte_error(std::size_t offset, const std::string& what) {
 }
 
 Status truncated(const BinaryReader& reader, const Element& element, std::uint64_t record) {
-  return byte_error(reader.position(), "unexpected end of data in element " + quote_token(element.name) +
-                                           " (record " + std::to_string(record) + " of " +
-                                           std::to_string(element.count) + ")");
+  return byte_error(reader.position(), "unexpected end of data in element " + quote_token(element.name) + " (record " +
+                                           std::to_string(record) + " of " + std::to_string(element.count) + ")");
 }
 
 Status read_binary(std::span<const std::uint8_t> bytes, const Header& header, TriangleMesh& mesh) {
@@ -404,8 +414,8 @@ Status read_binary(std::span<const std::uint8_t> bytes, const Header& header, Tr
     }
   }
   if (reader.remaining() != 0) {
-    return byte_error(reader.position(), std::to_string(reader.remaining()) +
-                                             " unexpected bytes after the last element");
+    return byte_error(reader.position(),
+                      std::to_string(reader.remaining()) + " unexpected bytes after the last element");
   }
   return ok_status();
 }
@@ -433,19 +443,22 @@ Status read_ascii(std::span<const std::uint8_t> bytes, const Header& header, Tri
           const NumberParse parsed = parse_double(token, value);
           if (parsed == NumberParse::Invalid) return cursor.error("invalid number " + quote_token(token));
           if (property.role == Role::Skip) continue;
-          if (parsed == NumberParse::OutOfRange) return cursor.error("coordinate " + quote_token(token) + " out of range");
+          if (parsed == NumberParse::OutOfRange)
+            return cursor.error("coordinate " + quote_token(token) + " out of range");
           if (!std::isfinite(value)) return cursor.error("non-finite coordinate " + quote_token(token));
           p[property.role == Role::X ? 0 : (property.role == Role::Y ? 1 : 2)] = value;
           continue;
         }
         std::uint64_t count = 0;
-        if (parse_integer(token, count) != NumberParse::Ok) return cursor.error("invalid list length " + quote_token(token));
+        if (parse_integer(token, count) != NumberParse::Ok)
+          return cursor.error("invalid list length " + quote_token(token));
         if (property.role != Role::FaceIndices) {
           for (std::uint64_t i = 0; i < count; ++i) {
             const std::string_view item = cursor.next_token();
             double ignored = 0;
             if (item.empty()) return cursor.error("list has fewer items than its length " + std::to_string(count));
-            if (parse_double(item, ignored) == NumberParse::Invalid) return cursor.error("invalid number " + quote_token(item));
+            if (parse_double(item, ignored) == NumberParse::Invalid)
+              return cursor.error("invalid number " + quote_token(item));
           }
           continue;
         }
@@ -459,7 +472,8 @@ Status read_ascii(std::span<const std::uint8_t> bytes, const Header& header, Tri
           std::int64_t index = 0;
           const NumberParse parsed = parse_integer(item, index);
           if (parsed == NumberParse::Invalid) return cursor.error("invalid face index " + quote_token(item));
-          if (parsed == NumberParse::OutOfRange || index < 0 || static_cast<std::uint64_t>(index) >= header.vertex_count) {
+          if (parsed == NumberParse::OutOfRange || index < 0 ||
+              static_cast<std::uint64_t>(index) >= header.vertex_count) {
             return cursor.error("face index " + std::string(item.substr(0, 24)) + " out of range [0, " +
                                 std::to_string(header.vertex_count) + ")");
           }

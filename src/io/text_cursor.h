@@ -98,8 +98,8 @@ inline bool checked_add(std::uint64_t a, std::uint64_t b, std::uint64_t& out) {
 // starts a comment that runs to the end of the line.
 class TextCursor {
  public:
-  TextCursor(std::span<const std::uint8_t> bytes, std::string_view format, char comment,
-             std::size_t offset = 0, std::size_t first_line = 1)
+  TextCursor(std::span<const std::uint8_t> bytes, std::string_view format, char comment, std::size_t offset = 0,
+             std::size_t first_line = 1)
       : data_(reinterpret_cast<const char*>(bytes.data())),
         size_(bytes.size()),
         next_(offset < bytes.size() ? offset : bytes.size()),

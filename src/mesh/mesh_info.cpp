@@ -192,10 +192,11 @@ MeshInfo compute_mesh_info(const TriangleMesh& mesh) {
     }
   }
 
-  info.euler_characteristic = static_cast<long long>(info.referenced_vertices) -
-                              static_cast<long long>(info.edges) + static_cast<long long>(info.faces);
+  info.euler_characteristic = static_cast<long long>(info.referenced_vertices) - static_cast<long long>(info.edges) +
+                              static_cast<long long>(info.faces);
   info.genus = (2 * static_cast<long long>(info.components) - info.euler_characteristic -
-                static_cast<long long>(info.boundary_loops)) / 2;
+                static_cast<long long>(info.boundary_loops)) /
+               2;
   return info;
 }
 

@@ -120,9 +120,7 @@ Result<TriangleMesh> generate_molecule(const MoleculeOptions& options) {
   for (int k = 0; k < 3; ++k) cells[k] = std::max(1, static_cast<int>(std::ceil((hi[k] - lo[k]) / h)));
   const int nx = cells[0] + 1, ny = cells[1] + 1, nz = cells[2] + 1;
 
-  auto grid_index = [&](int i, int j, int k) {
-    return static_cast<std::uint32_t>(i + nx * (j + ny * k));
-  };
+  auto grid_index = [&](int i, int j, int k) { return static_cast<std::uint32_t>(i + nx * (j + ny * k)); };
   auto grid_point = [&](std::uint32_t g) {
     int i = static_cast<int>(g % static_cast<std::uint32_t>(nx));
     int j = static_cast<int>((g / static_cast<std::uint32_t>(nx)) % static_cast<std::uint32_t>(ny));
@@ -170,7 +168,9 @@ Result<TriangleMesh> generate_molecule(const MoleculeOptions& options) {
   for (int k = 0; k + 1 < nz; ++k)
     for (int j = 0; j + 1 < ny; ++j)
       for (int i = 0; i + 1 < nx; ++i) {
-        auto corner = [&](int bits) { return grid_index(i + (bits & 1), j + ((bits >> 1) & 1), k + ((bits >> 2) & 1)); };
+        auto corner = [&](int bits) {
+          return grid_index(i + (bits & 1), j + ((bits >> 1) & 1), k + ((bits >> 2) & 1));
+        };
         for (const auto& order : kAxisOrders) {
           std::array<std::uint32_t, 4> tet = {corner(0), corner(order[0]), corner(order[0] | order[1]), corner(7)};
           std::array<std::uint32_t, 4> in{}, out{};

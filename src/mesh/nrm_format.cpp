@@ -96,24 +96,28 @@ Result<SemiRegularSurface> parse_nrm(std::span<const std::uint8_t> bytes) {
     return Status(StatusCode::UnsupportedVersion, "nrm: version " + std::to_string(version) + " (this build reads 1)");
   if (depth >= kMaxLevels) return corrupt(r, "depth " + std::to_string(depth) + " out of range [0, 15]");
   if (num_base_faces == 0) return corrupt(r, "no base face");
-  if (num_base_faces > r.remaining() / 12) return corrupt(r, std::to_string(num_base_faces) + " base faces exceed the file");
+  if (num_base_faces > r.remaining() / 12)
+    return corrupt(r, std::to_string(num_base_faces) + " base faces exceed the file");
   TriangleMesh base;
   base.triangles.resize(num_base_faces);
   for (Triangle& t : base.triangles)
     for (std::uint32_t& v : t) {
       r.get(v);
       if (v >= num_base_vertices)
-        return corrupt(r, "base index " + std::to_string(v) + " out of range [0, " + std::to_string(num_base_vertices) + ")");
+        return corrupt(
+            r, "base index " + std::to_string(v) + " out of range [0, " + std::to_string(num_base_vertices) + ")");
     }
   std::uint64_t num_flags = 0;
   if (!r.get(num_flags)) return corrupt(r, "truncated split flags");
-  if (num_flags > std::uint64_t{r.remaining()} * 8) return corrupt(r, std::to_string(num_flags) + " split flags exceed the file");
+  if (num_flags > std::uint64_t{r.remaining()} * 8)
+    return corrupt(r, std::to_string(num_flags) + " split flags exceed the file");
   std::vector<bool> flags(num_flags);
   const std::uint8_t* packed = r.take((num_flags + 7) / 8);
   for (std::size_t i = 0; i < num_flags; ++i) flags[i] = (packed[i / 8] >> (i % 8)) & 1u;
   // Positions of the base vertices come first; bound the base size by the
   // bytes left before building anything.
-  if (num_base_vertices > r.remaining() / 24) return corrupt(r, std::to_string(num_base_vertices) + " base vertices exceed the file");
+  if (num_base_vertices > r.remaining() / 24)
+    return corrupt(r, std::to_string(num_base_vertices) + " base vertices exceed the file");
   base.positions.resize(num_base_vertices);
   Result<SemiRegularMesh> mesh = SemiRegularMesh::from_split_flags(base, flags, depth);
   if (!mesh.ok()) return Status(StatusCode::CorruptStream, "nrm: hierarchy: " + mesh.status().message());

@@ -14,8 +14,8 @@
 namespace nmc {
 
 struct SemiRegularSurface {
-  SemiRegularMesh mesh;           // canonical
-  std::vector<Vec3d> positions;   // one per vertex of `mesh`
+  SemiRegularMesh mesh;               // canonical
+  std::vector<Vec3d> positions;       // one per vertex of `mesh`
   std::uint64_t source_vertices = 0;  // referenced vertices of the mesh it was remeshed from (0: unknown)
 };
 

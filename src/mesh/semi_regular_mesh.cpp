@@ -23,8 +23,7 @@ inline int prev(int k) { return k == 0 ? 2 : k - 1; }
 Result<SemiRegularMesh> SemiRegularMesh::from_base(const TriangleMesh& base) {
   const std::size_t nv = base.positions.size(), nf = base.triangles.size();
   if (nf == 0) return invalid_mesh("base mesh has no face");
-  if (nv >= (std::size_t{1} << 31) || nf >= (std::size_t{1} << 29))
-    return resource_limit("base mesh too large");
+  if (nv >= (std::size_t{1} << 31) || nf >= (std::size_t{1} << 29)) return resource_limit("base mesh too large");
   SemiRegularMesh mesh;
   mesh.num_base_vertices_ = nv;
   Level level0;
@@ -40,7 +39,8 @@ Result<SemiRegularMesh> SemiRegularMesh::from_base(const TriangleMesh& base) {
       if (t[k] >= nv) return invalid_mesh("base face " + std::to_string(f) + ": index out of range");
       if (t[k] == t[next(k)])
         return invalid_mesh("base face " + std::to_string(f) + " repeats vertex " + std::to_string(t[k]));
-      auto [it, inserted] = halfedge.emplace(directed_edge_key(t[k], t[next(k)]), f * 3 + static_cast<std::uint32_t>(k));
+      auto [it, inserted] =
+          halfedge.emplace(directed_edge_key(t[k], t[next(k)]), f * 3 + static_cast<std::uint32_t>(k));
       if (!inserted)
         return invalid_mesh("base mesh: edge (" + std::to_string(t[k]) + ", " + std::to_string(t[next(k)]) +
                             ") is used twice in the same direction (non-manifold or inconsistently oriented)");
@@ -83,7 +83,8 @@ Result<SemiRegularMesh> SemiRegularMesh::from_base(const TriangleMesh& base) {
     }
   std::vector<std::uint32_t> fan;
   for (std::uint32_t v = 0; v < nv; ++v) {
-    if (any_face[v] == kNoIndex) return invalid_mesh("base mesh: vertex " + std::to_string(v) + " is not used by any face");
+    if (any_face[v] == kNoIndex)
+      return invalid_mesh("base mesh: vertex " + std::to_string(v) + " is not used by any face");
     if (boundary_edges[v] != 0 && boundary_edges[v] != 2)
       return invalid_mesh("base mesh: vertex " + std::to_string(v) + " is non-manifold (several boundary fans)");
     mesh.faces_around(0, any_face[v], any_corner[v], fan);
@@ -431,12 +432,12 @@ std::array<EdgeRef, 4> SemiRegularMesh::edge_children(int level, EdgeRef e) cons
   const std::uint32_t gc = o.valid() ? first_child(level, o.face) : kNoIndex;
   const int k = e.k;
   if (fc != kNoIndex) {
-    out[0] = {fc + static_cast<std::uint32_t>(k), 0};                            // a -> m
-    out[1] = {fc + static_cast<std::uint32_t>(next(k)), 2};                      // m -> b
-    out[2] = {fc + static_cast<std::uint32_t>(prev(k)), 1};                      // parallel to ab, left face
+    out[0] = {fc + static_cast<std::uint32_t>(k), 0};        // a -> m
+    out[1] = {fc + static_cast<std::uint32_t>(next(k)), 2};  // m -> b
+    out[2] = {fc + static_cast<std::uint32_t>(prev(k)), 1};  // parallel to ab, left face
   } else if (gc != kNoIndex) {
-    out[0] = {gc + static_cast<std::uint32_t>(next(o.k)), 2};                    // m -> a, same edge
-    out[1] = {gc + o.k, 0};                                                      // b -> m
+    out[0] = {gc + static_cast<std::uint32_t>(next(o.k)), 2};  // m -> a, same edge
+    out[1] = {gc + o.k, 0};                                    // b -> m
   }
   if (gc != kNoIndex) out[3] = {gc + 3, static_cast<std::uint8_t>(next(o.k))};  // centre edge, right face
   for (EdgeRef& child : out)

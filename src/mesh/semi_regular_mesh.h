@@ -77,9 +77,7 @@ class SemiRegularMesh {
     std::uint32_t twin = levels_[level].twins[f][k];
     return twin == kNoIndex ? kNoIndex : twin >> 2;
   }
-  bool is_boundary_edge(int level, std::uint32_t f, int k) const {
-    return (levels_[level].boundary[f] >> k) & 1u;
-  }
+  bool is_boundary_edge(int level, std::uint32_t f, int k) const { return (levels_[level].boundary[f] >> k) & 1u; }
   bool is_split(int level, std::uint32_t f) const { return first_child(level, f) != kNoIndex; }
   std::uint32_t first_child(int level, std::uint32_t f) const {
     return level + 1 < num_levels() ? levels_[level].first_child[f] : kNoIndex;
@@ -147,8 +145,8 @@ class SemiRegularMesh {
   std::vector<bool> split_flags() const;
   // Rebuilds a hierarchy from a base and split flags (as split_flags() gives).
   // CorruptStream if the flags are not closed under the restriction or run short.
-  static Result<SemiRegularMesh> from_split_flags(const TriangleMesh& base_connectivity,
-                                                  const std::vector<bool>& flags, int depth);
+  static Result<SemiRegularMesh> from_split_flags(const TriangleMesh& base_connectivity, const std::vector<bool>& flags,
+                                                  int depth);
 
   // Edge trees. The canonical directed ref of an undirected edge of `level`
   // is its edge in the lower-indexed incident face. Children of a level-j
@@ -191,9 +189,9 @@ class SemiRegularMesh {
   struct Level {
     detail::PodVector<Triangle> corners;
     detail::PodVector<std::array<std::uint32_t, 3>> twins;  // edge k's twin as face << 2 | k', or kNoIndex
-    detail::PodVector<std::uint8_t> boundary;      // bit k: edge k lies on the mesh boundary
-    detail::PodVector<std::uint32_t> first_child;  // sized lazily when the next level appears
-    detail::PodVector<std::uint32_t> group_parent; // level > 0: parent of faces 4g..4g+3
+    detail::PodVector<std::uint8_t> boundary;               // bit k: edge k lies on the mesh boundary
+    detail::PodVector<std::uint32_t> first_child;           // sized lazily when the next level appears
+    detail::PodVector<std::uint32_t> group_parent;          // level > 0: parent of faces 4g..4g+3
   };
 
   std::uint32_t new_vertex(int level, EdgeRef parent, bool boundary);

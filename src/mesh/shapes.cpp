@@ -13,14 +13,12 @@ namespace nmc {
 TriangleMesh make_icosahedron(double radius) {
   const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
   TriangleMesh mesh;
-  mesh.positions = {{-1, phi, 0}, {1, phi, 0}, {-1, -phi, 0}, {1, -phi, 0},
-                    {0, -1, phi}, {0, 1, phi}, {0, -1, -phi}, {0, 1, -phi},
-                    {phi, 0, -1}, {phi, 0, 1}, {-phi, 0, -1}, {-phi, 0, 1}};
+  mesh.positions = {{-1, phi, 0},  {1, phi, 0},  {-1, -phi, 0}, {1, -phi, 0}, {0, -1, phi},  {0, 1, phi},
+                    {0, -1, -phi}, {0, 1, -phi}, {phi, 0, -1},  {phi, 0, 1},  {-phi, 0, -1}, {-phi, 0, 1}};
   for (Vec3d& p : mesh.positions) p = p * (radius / norm(p));
-  mesh.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                    {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                    {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                    {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  mesh.triangles = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                    {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                    {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   return mesh;
 }
 
@@ -52,8 +50,7 @@ TriangleMesh make_icosphere(int subdivisions, double radius) {
   return mesh;
 }
 
-TriangleMesh make_torus(int major_segments, int minor_segments, double major_radius,
-                        double minor_radius) {
+TriangleMesh make_torus(int major_segments, int minor_segments, double major_radius, double minor_radius) {
   TriangleMesh mesh;
   const int nu = major_segments, nv = minor_segments;
   for (int i = 0; i < nu; ++i)
@@ -91,8 +88,8 @@ TriangleMesh make_open_cylinder(int segments, int rings, double radius, double h
   for (int r = 0; r <= rings; ++r)
     for (int s = 0; s < segments; ++s) {
       double angle = 2 * std::numbers::pi * s / segments;
-      mesh.positions.push_back({radius * std::cos(angle), radius * std::sin(angle),
-                                height * (static_cast<double>(r) / rings - 0.5)});
+      mesh.positions.push_back(
+          {radius * std::cos(angle), radius * std::sin(angle), height * (static_cast<double>(r) / rings - 0.5)});
     }
   auto index = [&](int r, int s) { return static_cast<std::uint32_t>(r * segments + (s % segments)); };
   for (int r = 0; r < rings; ++r)

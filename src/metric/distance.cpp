@@ -16,8 +16,8 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -53,9 +53,7 @@ std::uint32_t spread_bits(double x) {
   return v;
 }
 
-std::uint32_t morton_code(Vec3d p) {
-  return spread_bits(p.x) | (spread_bits(p.y) << 1) | (spread_bits(p.z) << 2);
-}
+std::uint32_t morton_code(Vec3d p) { return spread_bits(p.x) | (spread_bits(p.y) << 1) | (spread_bits(p.z) << 2); }
 
 }  // namespace
 
@@ -120,8 +118,7 @@ Status embree_status(RTCDevice device, const char* what) {
   const RTCError error = rtcGetDeviceError(device);
   if (error == RTC_ERROR_NONE) return ok_status();
   if (error == RTC_ERROR_OUT_OF_MEMORY) return resource_limit(std::string("metric: embree out of memory in ") + what);
-  return invalid_mesh(std::string("metric: embree error ") + std::to_string(static_cast<int>(error)) + " in " +
-                      what);
+  return invalid_mesh(std::string("metric: embree error ") + std::to_string(static_cast<int>(error)) + " in " + what);
 }
 
 }  // namespace
@@ -129,8 +126,7 @@ Status embree_status(RTCDevice device, const char* what) {
 NearestTriangleQuery::NearestTriangleQuery(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 NearestTriangleQuery::~NearestTriangleQuery() = default;
 
-Result<std::unique_ptr<NearestTriangleQuery>> NearestTriangleQuery::build(const TriangleMesh& mesh,
-                                                                          unsigned threads) {
+Result<std::unique_ptr<NearestTriangleQuery>> NearestTriangleQuery::build(const TriangleMesh& mesh, unsigned threads) {
   auto impl = std::make_unique<Impl>();
   const std::string config = "threads=" + std::to_string(std::max(1u, threads));
   impl->device = rtcNewDevice(config.c_str());
@@ -138,10 +134,10 @@ Result<std::unique_ptr<NearestTriangleQuery>> NearestTriangleQuery::build(const 
 
   RTCGeometry geometry = rtcNewGeometry(impl->device, RTC_GEOMETRY_TYPE_TRIANGLE);
   if (!geometry) return embree_status(impl->device, "rtcNewGeometry");
-  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-      geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
-  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                               3 * sizeof(float), mesh.positions.size()));
+  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                 3 * sizeof(unsigned), mesh.triangles.size()));
   if (!vertices || !indices) {
     rtcReleaseGeometry(geometry);
     return embree_status(impl->device, "rtcSetNewGeometryBuffer");
@@ -204,8 +200,7 @@ double NearestTriangleQuery::squared_distance(Vec3d p, std::uint32_t& hint) cons
   query.y = static_cast<float>(p.y);
   query.z = static_cast<float>(p.z);
   query.time = 0.0f;
-  query.radius = std::isfinite(state.best_d2) ? search_radius(state.best_d2)
-                                              : std::numeric_limits<float>::infinity();
+  query.radius = std::isfinite(state.best_d2) ? search_radius(state.best_d2) : std::numeric_limits<float>::infinity();
   RTCPointQueryContext context;
   rtcInitPointQueryContext(&context);
   rtcPointQuery(impl_->scene, &query, &context, point_query_callback, &state);
@@ -232,9 +227,7 @@ struct CornerKey {
   bool operator==(const CornerKey&) const = default;
 };
 
-bool lex_less(const Vec3d& a, const Vec3d& b) {
-  return a.x != b.x ? a.x < b.x : (a.y != b.y ? a.y < b.y : a.z < b.z);
-}
+bool lex_less(const Vec3d& a, const Vec3d& b) { return a.x != b.x ? a.x < b.x : (a.y != b.y ? a.y < b.y : a.z < b.z); }
 
 CornerKey corner_key(const TriangleMesh& mesh, const Triangle& t) {
   CornerKey key{{mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]}};
@@ -306,8 +299,8 @@ std::vector<std::uint8_t> faces_shared_with(const TriangleMesh& from, const Tria
 }
 
 Result<OneSidedError> one_sided_distance(const TriangleMesh& from, const TriangleMesh& to,
-                                         std::size_t requested_samples, std::uint64_t seed,
-                                         unsigned threads, double unscale) {
+                                         std::size_t requested_samples, std::uint64_t seed, unsigned threads,
+                                         double unscale) {
   NMC_ASSIGN_OR_RETURN(auto query, NearestTriangleQuery::build(to, threads));
   const SurfaceSampler sampler(from);
   const std::vector<std::uint8_t> shared = faces_shared_with(from, to);

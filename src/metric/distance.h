@@ -75,7 +75,7 @@ std::vector<std::uint8_t> faces_shared_with(const TriangleMesh& from, const Tria
 // not depend on `threads`. \pre as NearestTriangleQuery; `from` has a face
 // of positive area.
 Result<OneSidedError> one_sided_distance(const TriangleMesh& from, const TriangleMesh& to,
-                                         std::size_t requested_samples, std::uint64_t seed,
-                                         unsigned threads, double unscale);
+                                         std::size_t requested_samples, std::uint64_t seed, unsigned threads,
+                                         double unscale);
 
 }  // namespace nmc::detail

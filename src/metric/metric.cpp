@@ -58,8 +58,8 @@ Result<double> check_mesh(const TriangleMesh& mesh, const char* name) {
     const Triangle& t = mesh.triangles[f];
     for (std::uint32_t v : t) {
       if (v >= mesh.positions.size()) {
-        return invalid_mesh(who + ": face " + std::to_string(f) + " index " + std::to_string(v) +
-                            " out of range [0, " + std::to_string(mesh.positions.size()) + ")");
+        return invalid_mesh(who + ": face " + std::to_string(f) + " index " + std::to_string(v) + " out of range [0, " +
+                            std::to_string(mesh.positions.size()) + ")");
       }
       const Vec3d& p = mesh.positions[v];
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
@@ -127,8 +127,7 @@ struct Prepared {
   double unscale = 1;
 };
 
-Result<Prepared> prepare(const TriangleMesh& from, const TriangleMesh& to, const char* from_name,
-                         const char* to_name) {
+Result<Prepared> prepare(const TriangleMesh& from, const TriangleMesh& to, const char* from_name, const char* to_name) {
   NMC_ASSIGN_OR_RETURN(const double from_max, check_mesh(from, from_name));
   NMC_ASSIGN_OR_RETURN(const double to_max, check_mesh(to, to_name));
   const double scale = power_of_two_scale(std::max(from_max, to_max));

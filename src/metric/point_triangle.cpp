@@ -29,8 +29,7 @@ PointTriangleResult walk(Vec3d p, Vec3d a, Vec3d b, Vec3d c) {
     const double d_ab = point_segment_squared_distance(p, a, b, &t_ab);
     const double d_bc = point_segment_squared_distance(p, b, c, &t_bc);
     const double d_ca = point_segment_squared_distance(p, c, a, &t_ca);
-    auto pick = [&](double d, double t, Vec3d s0, Vec3d s1, TriangleRegion r0, TriangleRegion edge,
-                    TriangleRegion r1) {
+    auto pick = [&](double d, double t, Vec3d s0, Vec3d s1, TriangleRegion r0, TriangleRegion edge, TriangleRegion r1) {
       r.squared_distance = d;
       r.region = t <= 0 ? r0 : (t >= 1 ? r1 : edge);
       if constexpr (kWantPoint) r.closest = s0 + t * (s1 - s0);
@@ -104,9 +103,7 @@ double point_segment_squared_distance(Vec3d p, Vec3d a, Vec3d b, double* t) {
   return squared_norm(p - (a + s * ab));
 }
 
-PointTriangleResult closest_point_on_triangle(Vec3d p, Vec3d a, Vec3d b, Vec3d c) {
-  return walk<true>(p, a, b, c);
-}
+PointTriangleResult closest_point_on_triangle(Vec3d p, Vec3d a, Vec3d b, Vec3d c) { return walk<true>(p, a, b, c); }
 
 double point_triangle_squared_distance(Vec3d p, Vec3d a, Vec3d b, Vec3d c) {
   return walk<false>(p, a, b, c).squared_distance;

@@ -66,9 +66,7 @@ SurfaceSampler::SurfaceSampler(const TriangleMesh& mesh) : mesh_(mesh) {
   }
 }
 
-std::size_t SurfaceSampler::sample_count(std::size_t requested) const {
-  return vertices_.size() + requested;
-}
+std::size_t SurfaceSampler::sample_count(std::size_t requested) const { return vertices_.size() + requested; }
 
 SurfaceSample SurfaceSampler::face_point(double u_face, double r1, double r2) const {
   const double x = u_face * cumulative_.back();
@@ -76,8 +74,8 @@ SurfaceSample SurfaceSampler::face_point(double u_face, double r1, double r2) co
   // same cumulative value as its predecessor, so it can never be first.
   auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), x);
   // x < total in exact arithmetic; rounding of u·total may reach it.
-  const std::size_t f = it == cumulative_.end() ? last_positive_face_
-                                                : static_cast<std::size_t>(it - cumulative_.begin());
+  const std::size_t f =
+      it == cumulative_.end() ? last_positive_face_ : static_cast<std::size_t>(it - cumulative_.begin());
   const Triangle& t = mesh_.triangles[f];
   const Vec3d& a = mesh_.positions[t[0]];
   const Vec3d& b = mesh_.positions[t[1]];

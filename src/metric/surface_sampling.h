@@ -61,8 +61,7 @@ class SurfaceSampler {
   // min(total, (chunk+1)·kSampleChunk))) of the sequence of `total` samples.
   // Samples 0 .. vertex_count()−1 are the referenced vertices; the others are
   // area-uniform face points. \pre total_double_area() > 0.
-  void generate_chunk(std::uint64_t seed, std::size_t chunk, std::size_t total,
-                      std::vector<SurfaceSample>& out) const;
+  void generate_chunk(std::uint64_t seed, std::size_t chunk, std::size_t total, std::vector<SurfaceSample>& out) const;
 
   // One area-uniform point from three uniforms in [0, 1): `u_face` picks the
   // face by area (binary search in the cumulative areas; zero-area faces

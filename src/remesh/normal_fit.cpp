@@ -26,7 +26,7 @@ namespace {
 constexpr int kLattice = 4;
 constexpr double kDamping = 0.5;
 constexpr double kMaxStepRatio = 0.25;  // × the mean incident edge, per iteration
-constexpr double kFarSample = 2.0;  // × the face's longest edge: another sheet
+constexpr double kFarSample = 2.0;      // × the face's longest edge: another sheet
 // Re-syntheses per iteration when a step turned a face over.
 constexpr int kGuardAttempts = 16;
 // Fixed chunks of the face list (the result is the same for any thread count).

@@ -48,9 +48,9 @@
 #include <vector>
 
 #include "mesh/semi_regular_mesh.h"
-#include "remesh/input_surface.h"
 #include "nmc/mesh.h"
 #include "nmc/status.h"
+#include "remesh/input_surface.h"
 
 namespace nmc {
 

@@ -16,10 +16,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <cstdio>
 #include <cstdlib>
 #include <future>
+#include <limits>
 #include <optional>
 #include <queue>
 #include <span>
@@ -58,8 +58,12 @@ constexpr double kStretchFactor = 2.0;
 // midpoints, the centroid and the three points halfway between it and the
 // corners (a degree-2 quadrature rule would take six; seven see a bump at
 // the centre too).
-constexpr double kLeafSamples[7][3] = {{0.5, 0.5, 0.0},           {0.0, 0.5, 0.5},           {0.5, 0.0, 0.5},
-                                       {1.0 / 3, 1.0 / 3, 1.0 / 3}, {2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6},
+constexpr double kLeafSamples[7][3] = {{0.5, 0.5, 0.0},
+                                       {0.0, 0.5, 0.5},
+                                       {0.5, 0.0, 0.5},
+                                       {1.0 / 3, 1.0 / 3, 1.0 / 3},
+                                       {2.0 / 3, 1.0 / 6, 1.0 / 6},
+                                       {1.0 / 6, 2.0 / 3, 1.0 / 6},
                                        {1.0 / 6, 1.0 / 6, 2.0 / 3}};
 // Default vertex budget, times the input's vertices. Measured (dinosaur,
 // skull): 1.5x instead of 1x costs nothing up to 2 bpv and gains 1.5-3 dB
@@ -159,7 +163,7 @@ double elapsed(std::chrono::steady_clock::time_point since) {
 // ---------------------------------------------------------------- cleaning
 
 struct CleanMesh {
-  TriangleMesh mesh;                   // referenced vertices only, bow-ties split
+  TriangleMesh mesh;  // referenced vertices only, bow-ties split
   std::size_t split_bowties = 0;
 };
 
@@ -337,7 +341,7 @@ class RayCaster {
     scene_ = rtcNewScene(device_);
     RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                           3 * sizeof(float), mesh.positions.size()));
+                                                          3 * sizeof(float), mesh.positions.size()));
     for (std::size_t i = 0; i < mesh.positions.size(); ++i)
       for (int k = 0; k < 3; ++k) v[3 * i + static_cast<std::size_t>(k)] = static_cast<float>(mesh.positions[i][k]);
     auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
@@ -418,7 +422,13 @@ class Remesher {
   // kRefineThresholds; 1: none).
   Remesher(const TriangleMesh& input, const BaseDomain& domain, SemiRegularMesh& mesh, const RemeshOptions& options,
            double refine_threshold)
-      : in_(input), domain_(domain), mesh_(mesh), options_(options), refine_threshold_(refine_threshold), charts_(mesh), rays_(input) {
+      : in_(input),
+        domain_(domain),
+        mesh_(mesh),
+        options_(options),
+        refine_threshold_(refine_threshold),
+        charts_(mesh),
+        rays_(input) {
     Result<InputSurface> surface = InputSurface::build(input, 1);
     if (surface.ok()) surface_ = std::move(surface).value();
     boundary_mask_ = boundary_edge_mask(input.triangles);
@@ -713,7 +723,8 @@ bool Remesher::place_on_boundary(std::uint32_t v, std::uint32_t base_face, Vec2 
         const Vec3d h = pu + lambda * (pw - pu);
         const double d = norm(h - s);
         if (!(d < best)) continue;
-        std::optional<Vec2> qu = input_in_chart(base_face, t[k], false), qw = input_in_chart(base_face, t[next3(k)], false);
+        std::optional<Vec2> qu = input_in_chart(base_face, t[k], false),
+                            qw = input_in_chart(base_face, t[next3(k)], false);
         if (!qu || !qw) continue;
         const Vec2 q = *qu + lambda * (*qw - *qu);
         const double along = ((q.x - pa.x) * ab.x + (q.y - pa.y) * ab.y) / ab2;
@@ -955,7 +966,8 @@ void Remesher::distribute(int level, std::uint32_t f) {
         double area = orient(tri[j][0], tri[j][1], tri[j][2]);
         if (!(area > 0)) continue;
         double m = std::min({orient(*q, tri[j][1], tri[j][2]), orient(tri[j][0], *q, tri[j][2]),
-                             orient(tri[j][0], tri[j][1], *q)}) / area;
+                             orient(tri[j][0], tri[j][1], *q)}) /
+                   area;
         if (m > best) {
           best = m;
           best_child = j;
@@ -975,8 +987,8 @@ Remesher::Leaf Remesher::leaf(int level, std::uint32_t f) const {
   // Points much farther from the face than its size are where the
   // parameterization is badly stretched: splitting does not bring them
   // closer, so they do not count.
-  const double size2 = std::max({squared_norm(pos[t[1]] - pos[t[0]]), squared_norm(pos[t[2]] - pos[t[1]]),
-                                 squared_norm(pos[t[0]] - pos[t[2]])});
+  const double size2 = std::max(
+      {squared_norm(pos[t[1]] - pos[t[0]]), squared_norm(pos[t[2]] - pos[t[1]]), squared_norm(pos[t[0]] - pos[t[2]])});
   double boundary = 0;
   for (std::uint32_t p : points_[level][f]) {
     double d2 = detail::point_triangle_squared_distance(in_.positions[p], pos[t[0]], pos[t[1]], pos[t[2]]);
@@ -1027,7 +1039,8 @@ void Remesher::run(std::vector<Vec3d>& positions, std::vector<char>& non_normal,
     std::uint32_t faces[3];
     for (int k = 0; k < 3; ++k) faces[k] = domain_.params[in_.triangles[tri][k]].face;
     for (int k = 0; k < 3; ++k)
-      if (k == 0 || (faces[k] != faces[0] && (k == 1 || faces[k] != faces[1]))) base_triangles_[faces[k]].push_back(tri);
+      if (k == 0 || (faces[k] != faces[0] && (k == 1 || faces[k] != faces[1])))
+        base_triangles_[faces[k]].push_back(tri);
   }
   points_.assign(1, std::vector<std::vector<std::uint32_t>>(mesh_.num_faces(0)));
   for (std::uint32_t p = 0; p < in_.positions.size(); ++p) points_[0][domain_.params[p].face].push_back(p);
@@ -1069,7 +1082,8 @@ void Remesher::run(std::vector<Vec3d>& positions, std::vector<char>& non_normal,
     // Faces split by this step (the leaf and its closure) are the parents of
     // the new child groups; hand their points down and queue the children.
     for (int j = 1; j < mesh_.num_levels(); ++j) {
-      const std::size_t before = static_cast<std::size_t>(j) < faces_before.size() ? faces_before[static_cast<std::size_t>(j)] : 0;
+      const std::size_t before =
+          static_cast<std::size_t>(j) < faces_before.size() ? faces_before[static_cast<std::size_t>(j)] : 0;
       for (std::size_t c = before; c < mesh_.num_faces(j); c += 4) {
         const std::uint32_t parent = mesh_.parent(j, static_cast<std::uint32_t>(c));
         distribute(j - 1, parent);
@@ -1081,8 +1095,8 @@ void Remesher::run(std::vector<Vec3d>& positions, std::vector<char>& non_normal,
     }
     if (!options_.quiet && mesh_.num_vertices() >= next_report) {
       std::fprintf(stderr, "nmc: remesh: refine %3.0f%% (%zu vertices, depth %d)\n",
-                   100.0 * static_cast<double>(mesh_.num_vertices()) / static_cast<double>(budget), mesh_.num_vertices(),
-                   mesh_.depth());
+                   100.0 * static_cast<double>(mesh_.num_vertices()) / static_cast<double>(budget),
+                   mesh_.num_vertices(), mesh_.depth());
       next_report += budget / 10;
     }
   }
@@ -1116,11 +1130,13 @@ void Remesher::run(std::vector<Vec3d>& positions, std::vector<char>& non_normal,
       if (i < 8) {
         const Leaf& l = leaves[i];
         const Triangle& t = mesh_.corners(l.level, l.face);
-        std::fprintf(stderr, "leaf %zu: level %d, %zu points, max %.3g diag, share %.3f, corners nn %d%d%d, edge %.3g\n", i,
-                     l.level, points_[l.level][l.face].size(), l.max_distance / diag, l.key / total,
-                     non_normal[t[0]], non_normal[t[1]], non_normal[t[2]], norm(positions[t[1]] - positions[t[0]]) / diag);
+        std::fprintf(stderr,
+                     "leaf %zu: level %d, %zu points, max %.3g diag, share %.3f, corners nn %d%d%d, edge %.3g\n", i,
+                     l.level, points_[l.level][l.face].size(), l.max_distance / diag, l.key / total, non_normal[t[0]],
+                     non_normal[t[1]], non_normal[t[2]], norm(positions[t[1]] - positions[t[0]]) / diag);
       }
-      if (i == leaves.size() / 100) std::fprintf(stderr, "top 1%% of leaves: %.3f of the squared error\n", running / total);
+      if (i == leaves.size() / 100)
+        std::fprintf(stderr, "top 1%% of leaves: %.3f of the squared error\n", running / total);
     }
   }
 }
@@ -1128,7 +1144,8 @@ void Remesher::run(std::vector<Vec3d>& positions, std::vector<char>& non_normal,
 }  // namespace
 
 Status RemeshOptions::validate() const {
-  if (levels < 1 || levels > 12) return invalid_argument("remesh: levels " + std::to_string(levels) + " out of range [1, 12]");
+  if (levels < 1 || levels > 12)
+    return invalid_argument("remesh: levels " + std::to_string(levels) + " out of range [1, 12]");
   if (!(max_error >= 0) || max_error > 1) return invalid_argument("remesh: max-error out of range [0, 1]");
   if (!(refine_fallback_threshold >= 0) || refine_fallback_threshold > 1)
     return invalid_argument("remesh: refine-fallback-threshold out of range [0, 1]");
@@ -1178,7 +1195,8 @@ Result<RemeshResult> remesh_with_base(const TriangleMesh& input, const CleanMesh
     remesher.run(positions, non_normal, result.stats);
     result.stats.unfolded_vertices = remesher.unfolded_;
     if (std::getenv("NMC_REMESH_DEBUG"))
-      std::fprintf(stderr, "remesh debug: no chart %zu, no hit %zu, hit unmapped %zu, hit outside %zu, bad children %zu, "
+      std::fprintf(stderr,
+                   "remesh debug: no chart %zu, no hit %zu, hit unmapped %zu, hit outside %zu, bad children %zu, "
                    "kept prediction %zu, nearest fallback %zu, on boundary %zu, unfolded %zu\n",
                    remesher.no_chart_, remesher.no_hit_, remesher.hit_unmapped_, remesher.hit_outside_,
                    remesher.bad_children_, remesher.kept_prediction_, remesher.nearest_fallback_, remesher.on_boundary_,
@@ -1306,7 +1324,8 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
       // is deterministic), so it is skipped (the speculative one discarded).
       std::vector<std::size_t> targets;
       const std::span<const double> factors =
-          std::span<const double>(kBaseSizeFactors).first(remesh_choice ? std::size(kBaseSizeFactors) : kCodingBaseSizes);
+          std::span<const double>(kBaseSizeFactors)
+              .first(remesh_choice ? std::size(kBaseSizeFactors) : kCodingBaseSizes);
       const double larger_factor = remesh_choice ? 1.0 : kLargerBaseFactor;
       for (double factor : factors) {
         const auto target = std::max<std::size_t>(4, static_cast<std::size_t>(factor * root));
@@ -1373,8 +1392,7 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
         } else {
           r.surface->positions = std::move(pierced);
           if (!options.quiet) {
-            const std::string why =
-                fitted.ok() ? std::to_string(fitted->psnr_db()) + " dB" : fitted.status().message();
+            const std::string why = fitted.ok() ? std::to_string(fitted->psnr_db()) + " dB" : fitted.status().message();
             std::fprintf(stderr, "nmc: remesh: fit not kept (%s)\n", why.c_str());
           }
         }
@@ -1401,7 +1419,8 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
       r.stats.flipped_faces =
           count_flipped_faces(surface, r.surface->mesh.extract(std::span<const Vec3d>(r.surface->positions)));
       if (!options.quiet && pool.size() > 1)
-        std::fprintf(stderr, "nmc: remesh: base %zu: %zu flipped faces\n", r.stats.base_vertices, r.stats.flipped_faces);
+        std::fprintf(stderr, "nmc: remesh: base %zu: %zu flipped faces\n", r.stats.base_vertices,
+                     r.stats.flipped_faces);
       return rms;
     };
     // The remesh choice finishes the kept candidates in order until one has
@@ -1413,10 +1432,10 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
     const bool front_enough = normal_enough(pool.front().result.stats);
     double chosen_rms = finish(pool.front());
     for (std::size_t i = 1; i < pool.size() && pool[chosen].result.stats.flipped_faces > 0; ++i) {
-      if (pool[i].rms > kFlipChoiceRms * pool.front().rms || normal_enough(pool[i].result.stats) != front_enough)
-        break;
+      if (pool[i].rms > kFlipChoiceRms * pool.front().rms || normal_enough(pool[i].result.stats) != front_enough) break;
       const double rms = finish(pool[i]);
-      const std::size_t flips = pool[i].result.stats.flipped_faces, best_flips = pool[chosen].result.stats.flipped_faces;
+      const std::size_t flips = pool[i].result.stats.flipped_faces,
+                        best_flips = pool[chosen].result.stats.flipped_faces;
       if (flips < best_flips || (flips == best_flips && rms < chosen_rms)) {
         chosen = i;
         chosen_rms = rms;
@@ -1436,7 +1455,8 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
       const std::size_t target = pool[chosen].target;
       const bool relax = pool[chosen].relax, twin = pool[chosen].result.stats.base_relaxed || !relax;
       const double refined = static_cast<double>(pool[chosen].refine_non_normal);
-      const double odd = static_cast<double>(pool[chosen].result.stats.vertices - pool[chosen].result.stats.base_vertices);
+      const double odd =
+          static_cast<double>(pool[chosen].result.stats.vertices - pool[chosen].result.stats.base_vertices);
       for (double threshold : kRefineThresholds)
         for (int way = 0; way < (twin ? 2 : 1) && pool[chosen].result.stats.flipped_faces > 0; ++way) {
           if (threshold >= options.refine_fallback_threshold) break;

@@ -2,8 +2,8 @@
 #include "remesh/patch_flatten.h"
 
 #include <Eigen/SparseCholesky>
-#include <Eigen/SparseLU>
 #include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -158,7 +158,8 @@ std::vector<std::array<std::uint32_t, 3>> triangle_neighbours(const TriangleMesh
   for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t)
     for (std::uint32_t k = 0; k < 3; ++k) {
       const Triangle& tri = mesh.triangles[t];
-      auto [it, inserted] = edges.try_emplace(undirected_edge_key(tri[k], tri[(k + 1) % 3]), Seen{t, k, kNoIndex, 0, 1});
+      auto [it, inserted] =
+          edges.try_emplace(undirected_edge_key(tri[k], tri[(k + 1) % 3]), Seen{t, k, kNoIndex, 0, 1});
       if (inserted) continue;
       if (++it->second.count == 2) {
         it->second.second_t = t;
@@ -180,7 +181,8 @@ PlanePoint InputPatch::plane_of(std::uint32_t input_vertex) const {
 
 std::optional<InputPatch> InputPatch::grow(const TriangleMesh& input,
                                            const std::vector<std::array<std::uint32_t, 3>>& neighbours,
-                                           std::span<const std::uint32_t> seeds, int layers, std::size_t max_triangles) {
+                                           std::span<const std::uint32_t> seeds, int layers,
+                                           std::size_t max_triangles) {
   std::unordered_set<std::uint32_t> in;
   std::vector<std::uint32_t> tris;
   auto add = [&](std::uint32_t t) {
@@ -200,7 +202,8 @@ std::optional<InputPatch> InputPatch::grow(const TriangleMesh& input,
   std::vector<std::uint32_t> loop;  // the outer loop's vertices, in order
   for (int round = 0;; ++round) {
     std::unordered_map<std::uint32_t, std::uint32_t> next;
-    std::unordered_map<std::uint32_t, std::uint32_t> across_of;  // boundary edge start -> the triangle across (or kNoIndex)
+    std::unordered_map<std::uint32_t, std::uint32_t>
+        across_of;  // boundary edge start -> the triangle across (or kNoIndex)
     for (std::uint32_t t : tris)
       for (int k = 0; k < 3; ++k) {
         const std::uint32_t n = neighbours[t][k];
@@ -261,7 +264,8 @@ std::optional<InputPatch> InputPatch::grow(const TriangleMesh& input,
   patch.vertices_.erase(std::unique(patch.vertices_.begin(), patch.vertices_.end()), patch.vertices_.end());
   std::unordered_set<std::uint64_t> edges;
   for (std::uint32_t t : tris)
-    for (int k = 0; k < 3; ++k) edges.insert(undirected_edge_key(input.triangles[t][k], input.triangles[t][(k + 1) % 3]));
+    for (int k = 0; k < 3; ++k)
+      edges.insert(undirected_edge_key(input.triangles[t][k], input.triangles[t][(k + 1) % 3]));
   const auto chi = static_cast<long long>(patch.vertices_.size()) - static_cast<long long>(edges.size()) +
                    static_cast<long long>(tris.size());
   if (chi != 1) return std::nullopt;

@@ -153,8 +153,8 @@ class Simplifier {
 
  private:
   struct Ring {
-    std::vector<std::uint32_t> faces;      // v's faces, counter-clockwise
-    std::vector<std::uint32_t> vertices;   // ring vertices (faces.size(), +1 when open)
+    std::vector<std::uint32_t> faces;     // v's faces, counter-clockwise
+    std::vector<std::uint32_t> vertices;  // ring vertices (faces.size(), +1 when open)
     bool closed = false;
   };
   struct Candidate {
@@ -266,7 +266,8 @@ bool Simplifier::try_collapse(std::uint32_t v, std::uint32_t u, const Ring& ring
 
   // Conformal flattening of v's ring (z^a), scale-free: u at distance 1.
   std::vector<Vec2> mu;
-  if (!flatten_ring(in_.positions, in_.positions[v], ring.vertices, ring.faces.size(), ring.closed, m, mu)) return false;
+  if (!flatten_ring(in_.positions, in_.positions[v], ring.vertices, ring.faces.size(), ring.closed, m, mu))
+    return false;
   auto chart = [&](std::uint32_t w) -> Vec2 {
     if (w == v) return {0, 0};
     for (std::size_t i = 0; i < k; ++i)
@@ -302,8 +303,7 @@ bool Simplifier::try_collapse(std::uint32_t v, std::uint32_t u, const Ring& ring
     // are byte-identical; max-planck-5k reaches 36 base vertices instead of
     // 58 (70.25 -> 70.58 dB).
     const double q_new = quality(p0, p1, p2);
-    if (q_new < min_quality_ &&
-        q_new < quality(in_.positions[t[0]], in_.positions[t[1]], in_.positions[t[2]]))
+    if (q_new < min_quality_ && q_new < quality(in_.positions[t[0]], in_.positions[t[1]], in_.positions[t[2]]))
       return false;
     new_faces.push_back({f, nt});
   }
@@ -491,9 +491,10 @@ bool Simplifier::relax_vertex(std::uint32_t b) {
     for (std::uint32_t f : ring.faces) {
       const Triangle& t = faces_[f];
       const Vec3d np = in_.positions[p], op = origin_[b];
-      gap = std::min(gap, detail::point_triangle_squared_distance(op, corner(t, 0, np), corner(t, 1, np), corner(t, 2, np)));
-      old_gap = std::min(old_gap,
-                         detail::point_triangle_squared_distance(np, corner(t, 0, op), corner(t, 1, op), corner(t, 2, op)));
+      gap = std::min(gap,
+                     detail::point_triangle_squared_distance(op, corner(t, 0, np), corner(t, 1, np), corner(t, 2, np)));
+      old_gap = std::min(
+          old_gap, detail::point_triangle_squared_distance(np, corner(t, 0, op), corner(t, 1, op), corner(t, 2, op)));
     }
     if (!(std::sqrt(gap) <= kRelaxFeatureGap * mean_radius + kRelaxCurvature * std::sqrt(old_gap))) continue;
     // Relocate every point but p (the new corner) into the new fan.
@@ -582,7 +583,8 @@ Status Simplifier::run(BaseDomain& out) {
     }
   }
   std::size_t target = options_.target_vertices;
-  if (target == 0) target = std::max<std::size_t>(4, static_cast<std::size_t>(0.5 * std::sqrt(static_cast<double>(nv))));
+  if (target == 0)
+    target = std::max<std::size_t>(4, static_cast<std::size_t>(0.5 * std::sqrt(static_cast<double>(nv))));
   for (std::uint32_t v = 0; v < nv; ++v) push_best(v);
   std::size_t alive_count = nv;
   Ring ring;

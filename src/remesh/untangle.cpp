@@ -124,7 +124,8 @@ class Untangler {
     {
       double area = 0;
       for (const Triangle& t : extracted.triangles)
-        area += 0.5 * norm(cross(extracted.positions[t[1]] - extracted.positions[t[0]], extracted.positions[t[2]] - extracted.positions[t[0]]));
+        area += 0.5 * norm(cross(extracted.positions[t[1]] - extracted.positions[t[0]],
+                                 extracted.positions[t[2]] - extracted.positions[t[0]]));
       if (!extracted.triangles.empty())
         error_floor_ = area / static_cast<double>(extracted.triangles.size()) * kErrorFloor * kErrorFloor * diag * diag;
     }
@@ -597,7 +598,8 @@ class Untangler {
     };
     std::vector<Triangle> region;
     region.reserve(faces.size());
-    for (std::uint32_t g : faces) region.push_back({local(triangles_[g][0]), local(triangles_[g][1]), local(triangles_[g][2])});
+    for (std::uint32_t g : faces)
+      region.push_back({local(triangles_[g][0]), local(triangles_[g][1]), local(triangles_[g][2])});
     // A disk (V - E + F = 1) whose boundary edges (one face) pass exactly
     // through the non-members, each on two of them (no pinch).
     {
@@ -790,16 +792,17 @@ class Untangler {
   const bool on_surface_;
   const bool reembed_;  // stage 4 (UntangleOptions::reembed_regions)
   double tolerance_ = 0;
-  bool follow_failed_ = false;  // a descendant could not follow (on_surface_) since the last revert or commit
-  double error_floor_ = 0;       // per face, see error_change()
+  bool follow_failed_ = false;            // a descendant could not follow (on_surface_) since the last revert or commit
+  double error_floor_ = 0;                // per face, see error_change()
   std::vector<KernelFace> kernel_faces_;  // kernel_point()'s scratch
   std::vector<std::array<std::uint32_t, 3>> input_neighbours_;  // of the input's triangles, built on first use
 };
 
 }  // namespace
 
-UntangleStats untangle_flipped_faces(const InputSurface& input, const SemiRegularMesh& mesh, std::vector<Vec3d>& positions,
-                                     std::vector<char>& non_normal, const UntangleOptions& options) {
+UntangleStats untangle_flipped_faces(const InputSurface& input, const SemiRegularMesh& mesh,
+                                     std::vector<Vec3d>& positions, std::vector<char>& non_normal,
+                                     const UntangleOptions& options) {
   Untangler untangler(input, mesh, positions, non_normal, options);
   return untangler.run();
 }

@@ -83,7 +83,8 @@ struct UntangleOptions {
 
 struct UntangleStats {
   std::size_t flipped_before = 0, flipped_after = 0;  // output faces turned over (InputSurface::turned_over)
-  std::size_t moved_vertices = 0;     // distinct vertices moved off their lines (odd ones now non-normal) or base vertices moved
+  std::size_t moved_vertices =
+      0;  // distinct vertices moved off their lines (odd ones now non-normal) or base vertices moved
   std::size_t followed_vertices = 0;  // distinct others moved along their lines (line moves, descendants following)
   std::size_t non_normal_added = 0;   // odd vertices flagged non-normal by the moves
 };
@@ -91,7 +92,8 @@ struct UntangleStats {
 // Untangles (mesh, positions) against `input` as above; `non_normal` (one
 // flag per vertex, 1 = not on its line) gains the moved vertices.
 // \pre positions.size() == non_normal.size() == mesh.num_vertices(), mesh canonical.
-UntangleStats untangle_flipped_faces(const InputSurface& input, const SemiRegularMesh& mesh, std::vector<Vec3d>& positions,
-                                     std::vector<char>& non_normal, const UntangleOptions& options = {});
+UntangleStats untangle_flipped_faces(const InputSurface& input, const SemiRegularMesh& mesh,
+                                     std::vector<Vec3d>& positions, std::vector<char>& non_normal,
+                                     const UntangleOptions& options = {});
 
 }  // namespace nmc

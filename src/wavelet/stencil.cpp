@@ -62,7 +62,8 @@ void add_extraordinary(const SemiRegularMesh& mesh, int level, std::uint32_t f, 
   out.push_back({mesh.corners(level, f)[corner], 0.75 * scale});
   for (int i = 0; i < valence; ++i)
     if (s[static_cast<std::size_t>(i)] != 0.0)
-      out.push_back({ring[(start + static_cast<std::size_t>(i)) % ring.size()], s[static_cast<std::size_t>(i)] * scale});
+      out.push_back(
+          {ring[(start + static_cast<std::size_t>(i)) % ring.size()], s[static_cast<std::size_t>(i)] * scale});
 }
 
 // The neighbour of boundary vertex at corner `corner` of f along the

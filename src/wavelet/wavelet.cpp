@@ -57,8 +57,9 @@ void inverse_level_in_place(const SemiRegularMesh& mesh, int level, WaveletTrans
     coarse = loop_coarse;
     loop_even_in_place(mesh, level, v_begin, coarse, data, scratch);
     for (std::size_t m = v_begin; m < v_end; ++m)
-      data[m] = detail::predict(mesh, level, mesh.parent_edge(static_cast<std::uint32_t>(m)), transform, coarse, scratch) +
-                world[m - v_begin];
+      data[m] =
+          detail::predict(mesh, level, mesh.parent_edge(static_cast<std::uint32_t>(m)), transform, coarse, scratch) +
+          world[m - v_begin];
     return;
   }
   if (transform == WaveletTransform::LoopUnlifted) {
@@ -84,7 +85,8 @@ void inverse_level_in_place(const SemiRegularMesh& mesh, int level, WaveletTrans
 void inverse_transform_in_place(const SemiRegularMesh& mesh, std::vector<Vec3d>& data, WaveletTransform transform) {
   const std::vector<std::size_t> offsets = level_vertex_offsets(mesh);
   Stencil scratch;
-  for (int level = 0; level < mesh.depth(); ++level) inverse_level_in_place(mesh, level, transform, offsets, data, scratch);
+  for (int level = 0; level < mesh.depth(); ++level)
+    inverse_level_in_place(mesh, level, transform, offsets, data, scratch);
 }
 
 void inverse_level(const SemiRegularMesh& mesh, int level, WaveletTransform transform,

@@ -56,14 +56,10 @@ inline bool is_loop(WaveletTransform t) { return t != WaveletTransform::Butterfl
 // reports).
 inline const char* transform_name(WaveletTransform t) {
   switch (t) {
-    case WaveletTransform::Loop:
-      return "loop";
-    case WaveletTransform::LoopQuarter:
-      return "loop-quarter";
-    case WaveletTransform::LoopUnlifted:
-      return "loop-unlifted";
-    case WaveletTransform::Butterfly:
-      break;
+    case WaveletTransform::Loop: return "loop";
+    case WaveletTransform::LoopQuarter: return "loop-quarter";
+    case WaveletTransform::LoopUnlifted: return "loop-unlifted";
+    case WaveletTransform::Butterfly: break;
   }
   return "butterfly";
 }

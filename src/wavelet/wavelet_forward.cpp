@@ -62,16 +62,15 @@ Result<WaveletCoefficients> forward_transform(const SemiRegularMesh& mesh, std::
       Eigen::MatrixXd x = solver.solve(rhs);
       if (solver.info() != Eigen::Success)
         return internal_error("Loop analysis: solve failed at level " + std::to_string(level));
-      for (Eigen::Index v = 0; v < n; ++v)
-        coarse[static_cast<std::size_t>(v)] = {x(v, 0), x(v, 1), x(v, 2)};
+      for (Eigen::Index v = 0; v < n; ++v) coarse[static_cast<std::size_t>(v)] = {x(v, 0), x(v, 1), x(v, 2)};
     }
     if (loop_update_factor(transform) > 0) {
       // Lifted (wavelet.h): coarse is C' here; world details against it,
       // then the update gives C, whose frames the details are written in.
       std::vector<Vec3d> world(v_end - v_begin);
       for (std::size_t m = v_begin; m < v_end; ++m)
-        world[m - v_begin] =
-            fine[m] - detail::predict(mesh, level, mesh.parent_edge(static_cast<std::uint32_t>(m)), transform, coarse, scratch);
+        world[m - v_begin] = fine[m] - detail::predict(mesh, level, mesh.parent_edge(static_cast<std::uint32_t>(m)),
+                                                       transform, coarse, scratch);
       detail::loop_update(mesh, level, v_begin, v_end, world, loop_update_factor(transform), coarse);
       for (std::size_t m = v_begin; m < v_end; ++m)
         out.details[m - base] =

@@ -13,7 +13,7 @@ namespace nmc::detail {
 // Odd vertex v (born at level+1): the predicted point and frame from the
 // level's positions.
 inline Vec3d predict(const SemiRegularMesh& mesh, int level, EdgeRef e, WaveletTransform transform,
-              std::span<const Vec3d> positions, Stencil& scratch) {
+                     std::span<const Vec3d> positions, Stencil& scratch) {
   if (transform == WaveletTransform::Butterfly) return butterfly_predict(mesh, level, e, positions, scratch);
   // Both Loop variants: the odd rule.
   loop_odd_stencil(mesh, level, e, scratch);

@@ -23,7 +23,8 @@ namespace fs = std::filesystem;
 TEST(Cli, HelpListsSubcommandsAndDefaults) {
   test::CommandResult r = run_command(nmc_cmd("--help"));
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* word : {"generate", "info", "metric", "Exit codes"}) EXPECT_NE(r.out.find(word), std::string::npos) << word;
+  for (const char* word : {"generate", "info", "metric", "Exit codes"})
+    EXPECT_NE(r.out.find(word), std::string::npos) << word;
   r = run_command(nmc_cmd("metric --help"));
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.out.find("1000000"), std::string::npos) << "default of --samples shown";
@@ -88,8 +89,10 @@ TEST(Cli, BadInputFilesExitTwoWithWhereInTheMessage) {
       {"range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "out of range"},
       {"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "line 2"},
       {"inf.off", "OFF\n3 1 0\n0 0 0\n1 0 inf\n0 1 0\n3 0 1 2\n", "line 4"},
-      {"billions.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
-                       "property float y\nproperty float z\nend_header\n", "4000000000"},
+      {"billions.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
+       "property float y\nproperty float z\nend_header\n",
+       "4000000000"},
       {"garbage.ply", "\x13\x37\xfe\xff random bytes", "ply"},
   };
   for (const Case& c : cases) {
@@ -185,8 +188,7 @@ TEST(Cli, MetricReportsConsistentFigures) {
   EXPECT_LE(j["max_rel"].get<double>(), 1e-3 * (1 + 1e-9));
   EXPECT_GT(rms_rel, 1e-4);
   EXPECT_NEAR(j["psnr_db"].get<double>(), -20 * std::log10(rms_rel), 1e-9);
-  EXPECT_EQ(j["rms"].get<double>(),
-            std::max(j["a_to_b"]["rms"].get<double>(), j["b_to_a"]["rms"].get<double>()));
+  EXPECT_EQ(j["rms"].get<double>(), std::max(j["a_to_b"]["rms"].get<double>(), j["b_to_a"]["rms"].get<double>()));
   EXPECT_EQ(j["samples"].get<int>(), 20000);
   EXPECT_GE(j["a_to_b"]["samples"].get<int>(), 20000);
 }
@@ -198,13 +200,14 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   // The automatic coding choice of this molecule's base (92 of 14, 23, 35,
   // 56, 92), forced: 2 remeshes instead of 6 or more (30 s under ASan). The
   // automatic choices are tested in remesh_test.cpp.
-  nlohmann::json j = run_json("remesh -q --json --metric-samples 20000 --base-vertices 92 " + in + " -o " + dir + "/m.nrm");
+  nlohmann::json j =
+      run_json("remesh -q --json --metric-samples 20000 --base-vertices 92 " + in + " -o " + dir + "/m.nrm");
   ASSERT_FALSE(j.is_discarded());
   EXPECT_EQ(j["base_choice"], "remesh");  // nmc remesh's default
-  for (const char* key : {"base_vertices", "base_relaxed", "levels", "vertices", "faces", "non_normal",
-                          "non_normal_fraction", "rms_rel", "max_rel", "psnr_db", "seconds", "fit_vertices",
-                          "fit_rms_offset_rel", "fit_max_offset_rel", "flipped_faces", "unfolded_vertices",
-                          "untangled_vertices"})
+  for (const char* key :
+       {"base_vertices", "base_relaxed", "levels", "vertices", "faces", "non_normal", "non_normal_fraction", "rms_rel",
+        "max_rel", "psnr_db", "seconds", "fit_vertices", "fit_rms_offset_rel", "fit_max_offset_rel", "flipped_faces",
+        "unfolded_vertices", "untangled_vertices"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_TRUE(j["seconds"].contains("fit"));
   EXPECT_TRUE(j["seconds"].contains("untangle"));
@@ -219,8 +222,8 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   // The untangling against none (--no-untangle): measured (Release,
   // 2026-12-21) 0 against 91 flipped faces of ~15K, 84 vertices moved,
   // non-normal 4.6 -> 4.9 %, 71.38 -> 71.36 dB.
-  nlohmann::json tangled =
-      run_json("remesh -q --json --no-untangle --metric-samples 20000 --base-vertices 92 " + in + " -o " + dir + "/t.ply");
+  nlohmann::json tangled = run_json("remesh -q --json --no-untangle --metric-samples 20000 --base-vertices 92 " + in +
+                                    " -o " + dir + "/t.ply");
   ASSERT_FALSE(tangled.is_discarded());
   EXPECT_EQ(tangled["untangled_vertices"].get<int>(), 0);
   EXPECT_GT(j["untangled_vertices"].get<int>(), 0);
@@ -232,8 +235,9 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   // vertices moved, 82 and 81 flipped faces of ~15K (folds of the
   // parameterization, RESULTS §3; 91 and 93 since the fold repair and the
   // fallbacks' nearest point, 2026-12-20).
-  nlohmann::json pierced = run_json("remesh -q --json --no-fit --no-untangle --metric-samples 20000 --base-vertices 92 " +
-                                    in + " -o " + dir + "/p.ply");
+  nlohmann::json pierced =
+      run_json("remesh -q --json --no-fit --no-untangle --metric-samples 20000 --base-vertices 92 " + in + " -o " +
+               dir + "/p.ply");
   ASSERT_FALSE(pierced.is_discarded());
   EXPECT_EQ(pierced["fit_vertices"].get<int>(), 0);
   EXPECT_GT(tangled["fit_vertices"].get<int>(), tangled["vertices"].get<int>() / 2);
@@ -243,8 +247,9 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   // The fold repair against none (--no-unfold), both without the
   // untangling: measured (Release, 2026-12-20) 91 against 97 flipped faces,
   // 11 vertices moved, 71.38 dB both.
-  nlohmann::json folded = run_json("remesh -q --json --no-unfold --no-untangle --metric-samples 20000 --base-vertices 92 " +
-                                   in + " -o " + dir + "/u.ply");
+  nlohmann::json folded =
+      run_json("remesh -q --json --no-unfold --no-untangle --metric-samples 20000 --base-vertices 92 " + in + " -o " +
+               dir + "/u.ply");
   ASSERT_FALSE(folded.is_discarded());
   EXPECT_EQ(folded["unfolded_vertices"].get<int>(), 0);
   EXPECT_GT(tangled["unfolded_vertices"].get<int>(), 0);
@@ -254,7 +259,8 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   EXPECT_EQ(info["genus"].get<int>(), 1);
   EXPECT_EQ(info["vertices"].get<int>(), j["vertices"].get<int>());
   // A non-manifold input stops with exit 5 and no output.
-  test::write_file_bytes(dir + "/fin.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n");
+  test::write_file_bytes(dir + "/fin.off",
+                         "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n");
   test::CommandResult r = run_command(nmc_cmd("remesh -q " + dir + "/fin.off -o " + dir + "/fin.nrm"));
   EXPECT_EQ(r.exit_code, 5) << r.err;
   EXPECT_FALSE(fs::exists(dir + "/fin.nrm"));
@@ -289,8 +295,8 @@ TEST(Cli, InfoOnASemiRegularRemesh) {
   EXPECT_EQ(j["levels"].get<int>(), 3);
   EXPECT_EQ(j["base_vertices"].get<int>(), 32);  // an 8x4 torus
   EXPECT_EQ(j["base_faces"].get<int>(), 64);
-  EXPECT_EQ(j["faces"].get<int>(), 64 * 64);      // three uniform 1-to-4 splits
-  EXPECT_EQ(j["vertices"].get<int>(), 32 * 64);   // a closed torus: V = F / 2
+  EXPECT_EQ(j["faces"].get<int>(), 64 * 64);     // three uniform 1-to-4 splits
+  EXPECT_EQ(j["vertices"].get<int>(), 32 * 64);  // a closed torus: V = F / 2
   EXPECT_EQ(j["genus"].get<int>(), 1);
   // A damaged .nrm is a parse error (exit 2) naming the file.
   std::vector<std::uint8_t> bytes = test::read_file_bytes(path);

@@ -155,7 +155,8 @@ TEST(EndToEnd, MaxBytesIsABudget) {
   nlohmann::json whole = run_json("encode -q --json" + kFlatness + dir + "/m.nrm -o " + dir + "/whole.nmc");
   for (std::uint64_t budget : {1500, 4000, 9000}) {
     const std::string cut = dir + "/cut" + std::to_string(budget) + ".nmc";
-    nlohmann::json j = run_json("encode -q --json --max-bytes " + std::to_string(budget) + " " + dir + "/m.nrm -o " + cut);
+    nlohmann::json j =
+        run_json("encode -q --json --max-bytes " + std::to_string(budget) + " " + dir + "/m.nrm -o " + cut);
     ASSERT_FALSE(j.is_discarded());
     EXPECT_LE(j["bytes"].get<std::uint64_t>(), budget);
     EXPECT_LE(fs::file_size(cut), budget);
@@ -163,8 +164,8 @@ TEST(EndToEnd, MaxBytesIsABudget) {
     ASSERT_EQ(run_command(nmc_cmd("decode -q" + kFlatness + cut + " -o " + dir + "/a.ply")).exit_code, 0);
     // The same payload bytes: the cut stream's header declares a shorter
     // payload, whose varint may be shorter than the whole stream's.
-    const std::uint64_t prefix = fs::file_size(cut) - j["parts"]["header"].get<std::uint64_t>() +
-                                 whole["parts"]["header"].get<std::uint64_t>();
+    const std::uint64_t prefix =
+        fs::file_size(cut) - j["parts"]["header"].get<std::uint64_t>() + whole["parts"]["header"].get<std::uint64_t>();
     ASSERT_EQ(run_command(nmc_cmd("decode -q" + kFlatness + "--max-bytes " + std::to_string(prefix) + " " + dir +
                                   "/whole.nmc -o " + dir + "/b.ply"))
                   .exit_code,
@@ -194,8 +195,9 @@ TEST(EndToEnd, TargetPsnrIsReachedWithinHalfADecibel) {
   // byte, and the encoder reached 44.99 dB at 308 bytes (Release).
   for (double target : {45.0}) {
     const std::string out = dir + "/t.nmc";
-    nlohmann::json j = run_json("encode -q --json" + kFlatness + kMoleculeBase + "--metric-samples 20000 --target-psnr " +
-                                std::to_string(target) + " " + input + " -o " + out);
+    nlohmann::json j =
+        run_json("encode -q --json" + kFlatness + kMoleculeBase + "--metric-samples 20000 --target-psnr " +
+                 std::to_string(target) + " " + input + " -o " + out);
     ASSERT_FALSE(j.is_discarded());
     ASSERT_TRUE(j.contains("target"));
     ASSERT_EQ(run_command(nmc_cmd("decode -q" + kFlatness + out + " -o " + dir + "/t.ply")).exit_code, 0);

@@ -134,7 +134,8 @@ TEST(ArithCoder, PrefixOfBytesNeededDecodesEarlierSymbols) {
   }
   const std::vector<std::uint8_t> bytes = enc.finish();
   for (std::size_t cut : {std::size_t{4}, std::size_t{57}, std::size_t{300}, bytes.size() - 1}) {
-    std::vector<std::uint8_t> prefix(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(std::min(cut, bytes.size())));
+    std::vector<std::uint8_t> prefix(bytes.begin(),
+                                     bytes.begin() + static_cast<std::ptrdiff_t>(std::min(cut, bytes.size())));
     ArithDecoder dec(prefix, false);
     BitModel m;
     for (std::size_t i = 0; i < bits.size(); ++i) {

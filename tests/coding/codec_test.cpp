@@ -32,7 +32,8 @@ SemiRegularSurface displaced_surface(const TriangleMesh& base, int levels, doubl
 
 // A normal semi-regular mesh: Butterfly predictions offset along the frame
 // normal only (as in the wavelet tests).
-[[maybe_unused]] SemiRegularSurface normal_surface(const TriangleMesh& base, int levels, double fraction, std::uint64_t seed) {
+[[maybe_unused]] SemiRegularSurface normal_surface(const TriangleMesh& base, int levels, double fraction,
+                                                   std::uint64_t seed) {
   SemiRegularSurface s;
   s.mesh = test::refine(base, levels, fraction, seed);
   WaveletCoefficients c;
@@ -65,7 +66,9 @@ MetricOptions quick_metric() {
   return mo;
 }
 
-double rms_error(const TriangleMesh& a, const TriangleMesh& b) { return measure_error(a, b, quick_metric()).value().rms; }
+double rms_error(const TriangleMesh& a, const TriangleMesh& b) {
+  return measure_error(a, b, quick_metric()).value().rms;
+}
 
 TEST(Codec, RoundTripAtFullRateWithinTheQuantizationStep) {
   for (const auto& family : test::base_families()) {
@@ -153,7 +156,8 @@ TEST(Codec, ClosedLoopCheckpointsAreReproducedBitForBit) {
       EncodedStream enc = detail::encode_surface(s, eo, &checkpoints, d).value();
       ASSERT_GE(checkpoints.size(), 10u);
       for (const detail::EncoderCheckpoint& cp : checkpoints) {
-        std::vector<std::uint8_t> prefix(enc.bytes.begin(), enc.bytes.begin() + static_cast<std::ptrdiff_t>(cp.stream_bytes));
+        std::vector<std::uint8_t> prefix(enc.bytes.begin(),
+                                         enc.bytes.begin() + static_cast<std::ptrdiff_t>(cp.stream_bytes));
         DecodedMesh dec = decode(prefix, d).value();
         ASSERT_EQ(dec.mesh.triangles, cp.mesh.triangles) << "plane " << cp.plane;
         ASSERT_EQ(dec.mesh.positions, cp.mesh.positions) << "plane " << cp.plane;  // exact equality

@@ -59,7 +59,8 @@ TEST(Connectivity, AtMostTwoAndAHalfBitsPerTriangle) {
 TEST(Connectivity, TruncationAndCorruptionAreErrorsNotCrashes) {
   const TriangleMesh base = test::base_families()[6].base;  // the molecule
   EncodedConnectivity enc = encode_connectivity(base).value();
-  const auto nv = static_cast<std::uint32_t>(base.positions.size()), nf = static_cast<std::uint32_t>(base.triangles.size());
+  const auto nv = static_cast<std::uint32_t>(base.positions.size()),
+             nf = static_cast<std::uint32_t>(base.triangles.size());
   // The section is read as complete (zeros past its end are legitimate), so
   // a prefix either fails or, when the dropped bytes did not matter,
   // decodes to the same faces.

@@ -45,7 +45,8 @@ void expect_bit_exact(const TriangleMesh& expected, const TriangleMesh& actual) 
     }
   }
   ASSERT_EQ(expected.triangles.size(), actual.triangles.size());
-  for (std::size_t f = 0; f < expected.triangles.size(); ++f) EXPECT_EQ(expected.triangles[f], actual.triangles[f]) << f;
+  for (std::size_t f = 0; f < expected.triangles.size(); ++f)
+    EXPECT_EQ(expected.triangles[f], actual.triangles[f]) << f;
 }
 
 struct FormatCase {

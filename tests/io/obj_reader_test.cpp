@@ -45,8 +45,7 @@ TEST(ObjReader, IgnoredRecordsCommentsAndColours) {
 
 TEST(ObjReader, PentagonFanAndForwardReferences) {
   // Faces may name vertices defined further down; the file is checked whole.
-  const Result<TriangleMesh> mesh =
-      parse_obj("f 1 2 3 4 5\nv 0 0 0\nv 1 0 0\nv 2 1 0\nv 1 2 0\nv 0 1 0\nf -1 -2 -3\n");
+  const Result<TriangleMesh> mesh = parse_obj("f 1 2 3 4 5\nv 0 0 0\nv 1 0 0\nv 2 1 0\nv 1 2 0\nv 0 1 0\nf -1 -2 -3\n");
   ASSERT_TRUE(mesh.ok()) << mesh.status().message();
   ASSERT_EQ(mesh->triangles.size(), 4u);
   EXPECT_EQ(mesh->triangles[0], (Triangle{0, 1, 2}));
@@ -71,14 +70,16 @@ TEST(ObjReader, Errors) {
   test::expect_error(parse_obj(three + "f\n"), StatusCode::ParseError, "obj: line 4: face with 0 corners");
   test::expect_error(parse_obj(three + "f 1/1/1/1 2 3\n"), StatusCode::ParseError,
                      "obj: line 4: invalid face corner '1/1/1/1'");
-  test::expect_error(parse_obj(three + "f 1/x 2 3\n"), StatusCode::ParseError, "obj: line 4: invalid face corner '1/x'");
+  test::expect_error(parse_obj(three + "f 1/x 2 3\n"), StatusCode::ParseError,
+                     "obj: line 4: invalid face corner '1/x'");
   test::expect_error(parse_obj(three + "f a 2 3\n"), StatusCode::ParseError, "obj: line 4: invalid face corner 'a'");
   test::expect_error(parse_obj("v 0 0 nan\n"), StatusCode::ParseError, "obj: line 1: non-finite vertex coordinate");
   test::expect_error(parse_obj("v 0 0 0\nv inf 0 0\n"), StatusCode::ParseError, "obj: line 2: non-finite");
   test::expect_error(parse_obj("v 0 0\n"), StatusCode::ParseError, "obj: line 1: 'v' record with 2 values");
   test::expect_error(parse_obj("v 0 0 0 1 2 3 4 5\n"), StatusCode::ParseError, "obj: line 1: too many values");
   test::expect_error(parse_obj("v 0 0 0x1\n"), StatusCode::ParseError, "obj: line 1: invalid coordinate '0x1'");
-  test::expect_error(parse_obj("v 1e400 0 0\n"), StatusCode::ParseError, "obj: line 1: coordinate '1e400' out of range");
+  test::expect_error(parse_obj("v 1e400 0 0\n"), StatusCode::ParseError,
+                     "obj: line 1: coordinate '1e400' out of range");
   test::expect_error(parse_obj(three + "\x01\x02\x03 garbage\n"), StatusCode::ParseError,
                      "obj: line 4: unexpected record '\\x01\\x02\\x03'");
 }

@@ -53,7 +53,8 @@ TEST(OffReader, Errors) {
   test::expect_error(parse_off(""), StatusCode::ParseError, "empty");
   test::expect_error(parse_off("# nothing\n\n"), StatusCode::ParseError, "off: empty file");
   test::expect_error(parse_off("PLY\n3 1 0\n"), StatusCode::ParseError, "off: line 1: missing 'OFF' header");
-  test::expect_error(parse_off("COFF\n3 1 0\n"), StatusCode::UnsupportedFormat, "off: line 1: unsupported OFF variant 'COFF'");
+  test::expect_error(parse_off("COFF\n3 1 0\n"), StatusCode::UnsupportedFormat,
+                     "off: line 1: unsupported OFF variant 'COFF'");
   test::expect_error(parse_off("OFF\n"), StatusCode::ParseError, "missing counts");
   test::expect_error(parse_off("OFF\n3\n"), StatusCode::ParseError, "off: line 2: missing counts");
   test::expect_error(parse_off("OFF\n3 1 0 7\n"), StatusCode::ParseError, "off: line 2: unexpected value '7'");

@@ -173,12 +173,10 @@ TEST(PlyReader, EveryScalarTypeForCoordinatesAndIndices) {
     bool is_float;
   };
   const TypeCase types[] = {
-      {"char", 1, true, false},    {"int8", 1, true, false},     {"uchar", 1, false, false},
-      {"uint8", 1, false, false},  {"short", 2, true, false},    {"int16", 2, true, false},
-      {"ushort", 2, false, false}, {"uint16", 2, false, false},  {"int", 4, true, false},
-      {"int32", 4, true, false},   {"uint", 4, false, false},    {"uint32", 4, false, false},
-      {"float", 4, true, true},    {"float32", 4, true, true},   {"double", 8, true, true},
-      {"float64", 8, true, true},
+      {"char", 1, true, false},  {"int8", 1, true, false},   {"uchar", 1, false, false},  {"uint8", 1, false, false},
+      {"short", 2, true, false}, {"int16", 2, true, false},  {"ushort", 2, false, false}, {"uint16", 2, false, false},
+      {"int", 4, true, false},   {"int32", 4, true, false},  {"uint", 4, false, false},   {"uint32", 4, false, false},
+      {"float", 4, true, true},  {"float32", 4, true, true}, {"double", 8, true, true},   {"float64", 8, true, true},
   };
   for (const bool big : {false, true}) {
     for (const TypeCase& type : types) {
@@ -189,11 +187,14 @@ TEST(PlyReader, EveryScalarTypeForCoordinatesAndIndices) {
         if (type.is_float) {
           type.size == 4 ? (void)body.put(static_cast<float>(value)) : (void)body.put(value);
         } else if (type.size == 1) {
-          type.is_signed ? (void)body.put(static_cast<std::int8_t>(value)) : (void)body.put(static_cast<std::uint8_t>(value));
+          type.is_signed ? (void)body.put(static_cast<std::int8_t>(value))
+                         : (void)body.put(static_cast<std::uint8_t>(value));
         } else if (type.size == 2) {
-          type.is_signed ? (void)body.put(static_cast<std::int16_t>(value)) : (void)body.put(static_cast<std::uint16_t>(value));
+          type.is_signed ? (void)body.put(static_cast<std::int16_t>(value))
+                         : (void)body.put(static_cast<std::uint16_t>(value));
         } else {
-          type.is_signed ? (void)body.put(static_cast<std::int32_t>(value)) : (void)body.put(static_cast<std::uint32_t>(value));
+          type.is_signed ? (void)body.put(static_cast<std::int32_t>(value))
+                         : (void)body.put(static_cast<std::uint32_t>(value));
         }
       };
       const double x = type.is_signed ? -7.0 : 7.0;
@@ -214,8 +215,8 @@ TEST(PlyReader, EveryScalarTypeForCoordinatesAndIndices) {
       const std::string count_type = type.is_float ? "uchar" : type.name;
       const std::string header = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
                                  " 1.0\nelement vertex 3\nproperty " + type.name + " x\nproperty " + type.name +
-                                 " y\nproperty " + type.name + " z\nelement face 1\nproperty list " + count_type +
-                                 " " + index_type + " vertex_indices\nend_header\n";
+                                 " y\nproperty " + type.name + " z\nelement face 1\nproperty list " + count_type + " " +
+                                 index_type + " vertex_indices\nend_header\n";
       const Result<TriangleMesh> mesh = parse_ply(header + body.str());
       ASSERT_TRUE(mesh.ok()) << type.name << (big ? " big" : " little") << ": " << mesh.status().message();
       ASSERT_EQ(mesh->positions.size(), 3u);
@@ -244,25 +245,30 @@ TEST(PlyReader, HeaderErrors) {
   test::expect_error(parse_ply("ply\nformat binary_middle_endian 1.0\nend_header\n"), StatusCode::UnsupportedFormat,
                      "ply: line 2: unsupported format 'binary_middle_endian'");
   test::expect_error(parse_ply("ply\nformat ascii 2.0\nend_header\n"), StatusCode::UnsupportedFormat, "line 2");
-  test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement vertex 0\n"), StatusCode::ParseError, "missing end_header");
+  test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement vertex 0\n"), StatusCode::ParseError,
+                     "missing end_header");
+  test::expect_error(
+      parse_ply("ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+                "property float z\nelement face 0\nproperty list float int vertex_indices\nend_header\n"),
+      StatusCode::ParseError, "line 8: list count type 'float' is not an integer type");
+  test::expect_error(
+      parse_ply("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n1 2\n"),
+      StatusCode::ParseError, "line 3: vertex element has no property 'z'");
+  test::expect_error(
+      parse_ply("ply\nformat ascii 1.0\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n"),
+      StatusCode::ParseError, "no vertex element");
   test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
-                         "property float z\nelement face 0\nproperty list float int vertex_indices\nend_header\n"),
-               StatusCode::ParseError, "line 8: list count type 'float' is not an integer type");
-  test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n1 2\n"),
-                     StatusCode::ParseError, "line 3: vertex element has no property 'z'");
-  test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n"),
-                     StatusCode::ParseError, "no vertex element");
-  test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
-                         "property float z\nelement face 0\nproperty list uchar int corners\nend_header\n"),
-               StatusCode::ParseError, "line 7: face element has no vertex_indices list");
+                               "property float z\nelement face 0\nproperty list uchar int corners\nend_header\n"),
+                     StatusCode::ParseError, "line 7: face element has no vertex_indices list");
   test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement vertex 0\nproperty quad x\nend_header\n"),
                      StatusCode::ParseError, "line 4: unknown property type 'quad'");
   test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement vertex 1 2\nend_header\n"), StatusCode::ParseError,
                      "line 3: malformed element line");
   test::expect_error(parse_ply("ply\nformat ascii 1.0\nbogus\nend_header\n"), StatusCode::ParseError,
                      "line 3: unknown header keyword 'bogus'");
-  test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nelement vertex 0\nend_header\n"),
-                     StatusCode::ParseError, "line 5: duplicate element 'vertex'");
+  test::expect_error(
+      parse_ply("ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nelement vertex 0\nend_header\n"),
+      StatusCode::ParseError, "line 5: duplicate element 'vertex'");
   test::expect_error(parse_ply("ply\nelement vertex 0\nend_header\n"), StatusCode::ParseError,
                      "line 2: element before the format line");
 }
@@ -285,9 +291,10 @@ TEST(PlyReader, HugeDeclaredCountsFailFastBeforeAllocating) {
   BinaryBody body(false);
   for (int i = 0; i < 9; ++i) body.put(0.0f);
   test::expect_error(parse_ply("ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
-                         "property float y\nproperty float z\nelement face 4000000000\n"
-                         "property list uchar int vertex_indices\nend_header\n" + body.str()),
-               StatusCode::ParseError, "line 7: element 'face' declares 4000000000 records");
+                               "property float y\nproperty float z\nelement face 4000000000\n"
+                               "property list uchar int vertex_indices\nend_header\n" +
+                               body.str()),
+                     StatusCode::ParseError, "line 7: element 'face' declares 4000000000 records");
   // Counts beyond 64 bits are malformed, not a wrap-around.
   test::expect_error(parse_ply("ply\nformat ascii 1.0\nelement vertex 99999999999999999999\nend_header\n"),
                      StatusCode::ParseError, "line 3");
@@ -324,8 +331,9 @@ TEST(PlyReader, BinaryDataErrorsNameTheByte) {
   BinaryBody quad(false);
   for (int i = 0; i < 9; ++i) quad.put(0.0f);
   quad.put(std::uint8_t{4}).put(std::int32_t{0}).put(std::int32_t{1}).put(std::int32_t{2}).put(std::int16_t{0});
-  test::expect_error(parse_ply(header + quad.str()), StatusCode::ParseError,
-                     "ply: byte " + std::to_string(data + 36 + 1) + ": unexpected end of data in element 'face' (record 0 of 1)");
+  test::expect_error(
+      parse_ply(header + quad.str()), StatusCode::ParseError,
+      "ply: byte " + std::to_string(data + 36 + 1) + ": unexpected end of data in element 'face' (record 0 of 1)");
   test::expect_error(parse_ply(full + "x"), StatusCode::ParseError,
                      "ply: byte " + std::to_string(full.size()) + ": 1 unexpected bytes after the last element");
   // A face with two corners, and a list length far beyond the data.
@@ -340,7 +348,8 @@ TEST(PlyReader, BinaryDataErrorsNameTheByte) {
   BinaryBody huge(false);
   for (int i = 0; i < 9; ++i) huge.put(0.0f);
   huge.put(std::uint32_t{0xffffffffu}).put(std::int32_t{0}).put(std::int32_t{1}).put(std::int32_t{2});
-  test::expect_error(parse_ply(uint_header + huge.str()), StatusCode::ParseError, "unexpected end of data in element 'face'");
+  test::expect_error(parse_ply(uint_header + huge.str()), StatusCode::ParseError,
+                     "unexpected end of data in element 'face'");
   BinaryBody negative(false);
   for (int i = 0; i < 9; ++i) negative.put(0.0f);
   negative.put(std::int32_t{-3}).put(std::int32_t{0}).put(std::int32_t{0}).put(std::int32_t{0});
@@ -363,8 +372,8 @@ TEST(PlyReader, AsciiDataErrorsNameTheLine) {
                      "ply: line 12: non-finite coordinate '-inf'");
   test::expect_error(parse_ply(kAsciiTriangleHeader + "0 0 0\n1 0 0\n0 1 0\n2 0 1     \n"), StatusCode::ParseError,
                      "ply: line 13: face with 2 corners");
-  test::expect_error(parse_ply(kAsciiTriangleHeader + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 2\n"), StatusCode::ParseError,
-                     "ply: line 14: unexpected data '3' after the last element");
+  test::expect_error(parse_ply(kAsciiTriangleHeader + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 2\n"),
+                     StatusCode::ParseError, "ply: line 14: unexpected data '3' after the last element");
   test::expect_error(parse_ply(kAsciiTriangleHeader + "0 0 0\n1 0 0 0\n0 1 0\n3 0 1 2\n"), StatusCode::ParseError,
                      "ply: line 11: unexpected value '0' at the end of a 'vertex' record");
   test::expect_error(parse_ply(kAsciiTriangleHeader + "0 0 0\n1 0 0\n0 1 0\n          \n"), StatusCode::ParseError,

@@ -30,13 +30,13 @@ struct ManifestRow {
 
 // Hard-coded from ../shared/data/meshes/MANIFEST.md.
 const ManifestRow kManifest[] = {
-    {"fertility.off", 4494, 9000, 256.653},       {"max-planck-5k.off", 5272, 10540, 460.951},
-    {"fandisk.off", 6475, 12946, 7.61559},        {"rocker-arm.off", 10044, 20088, 1.165},
-    {"dinosaur.off", 14000, 27996, 156.16},       {"skull.off", 20002, 40000, 32.1081},
-    {"bunny.off", 35947, 69451, 0.250247},        {"armadillo-43k.off", 43243, 86482, 1.51164},
-    {"horse.off", 48485, 96966, 0.253041},        {"feline.off", 49864, 99732, 1.88782},
-    {"nefertiti.off", 49971, 99938, 658.055},     {"venus.off", 50002, 100000, 1.5648},
-    {"ogre.off", 62194, 124008, 45.7785},         {"igea.off", 134345, 268686, 0.156399},
+    {"fertility.off", 4494, 9000, 256.653},   {"max-planck-5k.off", 5272, 10540, 460.951},
+    {"fandisk.off", 6475, 12946, 7.61559},    {"rocker-arm.off", 10044, 20088, 1.165},
+    {"dinosaur.off", 14000, 27996, 156.16},   {"skull.off", 20002, 40000, 32.1081},
+    {"bunny.off", 35947, 69451, 0.250247},    {"armadillo-43k.off", 43243, 86482, 1.51164},
+    {"horse.off", 48485, 96966, 0.253041},    {"feline.off", 49864, 99732, 1.88782},
+    {"nefertiti.off", 49971, 99938, 658.055}, {"venus.off", 50002, 100000, 1.5648},
+    {"ogre.off", 62194, 124008, 45.7785},     {"igea.off", 134345, 268686, 0.156399},
 };
 
 double referenced_diagonal(const TriangleMesh& mesh) {

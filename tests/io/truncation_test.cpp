@@ -17,8 +17,7 @@ namespace {
 std::size_t sweep(const std::string& text, MeshFormat format) {
   std::size_t accepted = 0;
   for (std::size_t length = 0; length <= text.size(); ++length) {
-    const Result<TriangleMesh> mesh =
-        parse_mesh({reinterpret_cast<const std::uint8_t*>(text.data()), length}, format);
+    const Result<TriangleMesh> mesh = parse_mesh({reinterpret_cast<const std::uint8_t*>(text.data()), length}, format);
     if (!mesh.ok()) {
       EXPECT_NE(mesh.status().code(), StatusCode::Internal) << length << ": " << mesh.status().message();
       EXPECT_FALSE(mesh.status().message().empty()) << length;

@@ -102,10 +102,12 @@ TEST(MeshInfo, BowTieVertexIsNonManifold) {
 
 TEST(MeshInfo, NonManifoldEdgeDegenerateAndDuplicateFaces) {
   TriangleMesh mesh{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {2, 0, 0}},
-                    {{0, 1, 2}, {1, 0, 3}, {0, 1, 4},  // edge 0-1 has three faces
-                     {2, 1, 0},                       // duplicate of face 0 (other orientation)
-                     {0, 1, 5},                       // collinear: zero area
-                     {2, 2, 3}}};                     // repeated index
+                    {{0, 1, 2},
+                     {1, 0, 3},
+                     {0, 1, 4},    // edge 0-1 has three faces
+                     {2, 1, 0},    // duplicate of face 0 (other orientation)
+                     {0, 1, 5},    // collinear: zero area
+                     {2, 2, 3}}};  // repeated index
   MeshInfo info = compute_mesh_info(mesh);
   EXPECT_EQ(info.non_manifold_edges, 1u);
   EXPECT_EQ(info.duplicate_faces, 1u);

@@ -94,8 +94,8 @@ TEST(NearestTriangleQuery, SharedFacesAreFoundWhateverTheNumbering) {
   const TriangleMesh a = make_icosphere(1);
   TriangleMesh b = a;
   for (Triangle& t : b.triangles) t = {t[1], t[0], t[2]};  // flipped
-  b.triangles.erase(b.triangles.begin());                // and one face missing
-  b.positions[a.triangles[5][0]].x += 1e-12;             // and the 5 faces around a vertex moved
+  b.triangles.erase(b.triangles.begin());                  // and one face missing
+  b.positions[a.triangles[5][0]].x += 1e-12;               // and the 5 faces around a vertex moved
   const std::vector<std::uint8_t> shared = faces_shared_with(a, b);
   std::size_t count = 0;
   for (std::uint8_t s : shared) count += s;

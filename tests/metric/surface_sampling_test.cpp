@@ -16,8 +16,8 @@ namespace {
 // one unreferenced vertex (index 3).
 TriangleMesh two_triangles_and_a_degenerate() {
   TriangleMesh m;
-  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {100, 100, 100}, {3, 0, 5}, {0, 1, 5}, {0, 0, 5},
-                 {1, 1, 1}, {2, 2, 2}, {3, 3, 3}};
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {100, 100, 100}, {3, 0, 5},
+                 {0, 1, 5}, {0, 0, 5}, {1, 1, 1}, {2, 2, 2},       {3, 3, 3}};
   m.triangles = {{0, 1, 2}, {7, 8, 9} /* collinear */, {6, 4, 5}};
   return m;
 }
@@ -54,8 +54,7 @@ TEST(SurfaceSampling, FaceSamplesAreAreaUniformAndOnTheirFace) {
     ASSERT_NE(x.face, 1u) << "the zero-area face was sampled";
     const Triangle& t = m.triangles[x.face];
     // On its face up to the rounding of the barycentric combination.
-    ASSERT_LE(point_triangle_squared_distance(x.p, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]),
-              1e-28);
+    ASSERT_LE(point_triangle_squared_distance(x.p, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]), 1e-28);
     if (x.face == 0) {
       ++on_small;
       centroid_small += x.p;

@@ -13,8 +13,8 @@ int main() {
   if (info.referenced_vertices != 162 || info.faces != 320 || info.genus != 0) return 1;
   nmc::Result<std::string> bytes = nmc::serialize_mesh(sphere, nmc::MeshFormat::Off);
   if (!bytes.ok()) return 2;
-  nmc::Result<nmc::TriangleMesh> back = nmc::parse_mesh(
-      {reinterpret_cast<const std::uint8_t*>(bytes->data()), bytes->size()}, nmc::MeshFormat::Off);
+  nmc::Result<nmc::TriangleMesh> back =
+      nmc::parse_mesh({reinterpret_cast<const std::uint8_t*>(bytes->data()), bytes->size()}, nmc::MeshFormat::Off);
   if (!back.ok() || back->positions != sphere.positions) return 3;
   nmc::MetricOptions options;
   options.samples = 2000;

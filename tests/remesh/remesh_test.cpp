@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -32,12 +32,9 @@ struct Shape {
 std::vector<Shape> shapes() {
   MoleculeOptions molecule;
   molecule.resolution = 24;
-  return {{"icosphere", make_icosphere(3)},
-          {"torus", make_torus(40, 20)},
-          {"cylinder", make_open_cylinder(32, 12)},
-          {"plane", make_plane_grid(20)},
-          {"two-spheres", make_two_spheres(3)},
-          {"molecule", generate_molecule(molecule).value()}};
+  return {{"icosphere", make_icosphere(3)},         {"torus", make_torus(40, 20)},
+          {"cylinder", make_open_cylinder(32, 12)}, {"plane", make_plane_grid(20)},
+          {"two-spheres", make_two_spheres(3)},     {"molecule", generate_molecule(molecule).value()}};
 }
 
 TEST(Simplify, BaseKeepsTopologyOnEveryFamily) {
@@ -74,8 +71,8 @@ TEST(Simplify, SliverIsoSurfaceReachesItsTargetBase) {
                              d->base.positions[t[static_cast<std::size_t>((k + 1) % 3)]]));
   std::sort(lengths.begin(), lengths.end());
   const double median = lengths[lengths.size() / 2];
-  const auto short_edges = static_cast<std::size_t>(
-      std::lower_bound(lengths.begin(), lengths.end(), median / 20) - lengths.begin());
+  const auto short_edges =
+      static_cast<std::size_t>(std::lower_bound(lengths.begin(), lengths.end(), median / 20) - lengths.begin());
   // Edges shorter than 1/20 of the median: 24 % before (357 of 1,485), 11 %
   // now (the shortest is still 1/2000 of the median: not solved, see RESULTS §3;
   // the base relaxation leaves it at 48 of 426 face sides, median/2071).
@@ -108,7 +105,8 @@ TEST(Simplify, ParameterizationIsValid) {
       if (a.face != b.face || b.face != c.face) continue;
       ++same_face;
       // Orientation in barycentric coordinates (any affine chart of the face).
-      double det = (b.bary[1] - a.bary[1]) * (c.bary[2] - a.bary[2]) - (b.bary[2] - a.bary[2]) * (c.bary[1] - a.bary[1]);
+      double det =
+          (b.bary[1] - a.bary[1]) * (c.bary[2] - a.bary[2]) - (b.bary[2] - a.bary[2]) * (c.bary[1] - a.bary[1]);
       if (det < 0) ++flipped;
     }
     // Enough triangles inside one base face for the flip count to mean
@@ -132,7 +130,8 @@ TEST(Simplify, ParameterizationIsValid) {
 // plane, +0.178 two-spheres, +0.085 molecule; without the feature guard's
 // curvature term the first three did not move).
 double base_quality(const TriangleMesh& m, std::size_t f) {
-  const Vec3d a = m.positions[m.triangles[f][0]], b = m.positions[m.triangles[f][1]], c = m.positions[m.triangles[f][2]];
+  const Vec3d a = m.positions[m.triangles[f][0]], b = m.positions[m.triangles[f][1]],
+              c = m.positions[m.triangles[f][2]];
   const double s = squared_norm(b - a) + squared_norm(c - b) + squared_norm(a - c);
   return 2.0 * std::sqrt(3.0) * norm(cross(b - a, c - a)) / s;
 }
@@ -216,8 +215,10 @@ TEST(NormalRemesh, RemeshBaseChoiceIsAtLeastAsCloseAsTheCodingChoice) {
   EXPECT_GE(closest->stats.base_vertices, coding->stats.base_vertices);
   MetricOptions metric;
   metric.samples = 100000;
-  const double rms_coding = measure_error(input, coding->surface->mesh.extract(coding->surface->positions), metric)->rms;
-  const double rms_closest = measure_error(input, closest->surface->mesh.extract(closest->surface->positions), metric)->rms;
+  const double rms_coding =
+      measure_error(input, coding->surface->mesh.extract(coding->surface->positions), metric)->rms;
+  const double rms_closest =
+      measure_error(input, closest->surface->mesh.extract(closest->surface->positions), metric)->rms;
   std::printf("base vertices: coding %zu (rms %.3g), remesh %zu (rms %.3g)\n", coding->stats.base_vertices, rms_coding,
               closest->stats.base_vertices, rms_closest);
   EXPECT_LE(rms_closest, 1.01 * rms_coding);
@@ -458,15 +459,15 @@ TEST(NormalRemesh, BoundaryVerticesLieOnTheInputBoundary) {
   for (std::uint32_t v : vertices) {
     double best = std::numeric_limits<double>::infinity();
     for (const auto& [a, b] : input_boundary)
-      best = std::min(best, detail::point_segment_squared_distance(remesh.positions[v], cap.positions[a], cap.positions[b]));
+      best = std::min(best,
+                      detail::point_segment_squared_distance(remesh.positions[v], cap.positions[a], cap.positions[b]));
     worst = std::max(worst, std::sqrt(best));
   }
   EXPECT_LE(worst, 1e-9 * diag) << vertices.size() << " boundary vertices";
 }
 
 TEST(NormalRemesh, RejectsNonManifoldEdgesAndSplitsBowTies) {
-  TriangleMesh fin{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}},
-                   {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}};
+  TriangleMesh fin{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}}, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}};
   EXPECT_EQ(normal_remesh(fin, {}).status().code(), StatusCode::InvalidMesh);
   // Two icospheres touching at one vertex (a bow-tie): split, then remeshed.
   TriangleMesh a = make_icosphere(2), b = make_icosphere(2);

@@ -95,7 +95,9 @@ TEST(Untangle, UndoesAFoldAndKeepsTheOthersNormal) {
   for (char c : f.non_normal) flagged += c != 0;
   EXPECT_LE(flagged, 1 + stats.moved_vertices);
   const double psnr_after = measure_error(input, f.h.mesh.extract(f.h.positions), metric).value().psnr_db();
-  EXPECT_GT(psnr_after, psnr_before + 0.2) << psnr_before << " -> " << psnr_after << " moved " << stats.moved_vertices << " followed " << stats.followed_vertices << " flips " << stats.flipped_before << " -> " << stats.flipped_after;
+  EXPECT_GT(psnr_after, psnr_before + 0.2)
+      << psnr_before << " -> " << psnr_after << " moved " << stats.moved_vertices << " followed "
+      << stats.followed_vertices << " flips " << stats.flipped_before << " -> " << stats.flipped_after;
 }
 
 // With no budget for non-normal vertices, no vertex leaves its line: the

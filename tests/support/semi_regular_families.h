@@ -113,8 +113,8 @@ inline SemiRegularMesh refine(const TriangleMesh& base, int levels, double fract
 
 // Positions: base as given; each odd vertex at its parent edge's midpoint
 // plus a random offset of `amplitude` × the edge length (deterministic).
-inline std::vector<Vec3d> displaced_positions(const SemiRegularMesh& mesh, const TriangleMesh& base,
-                                              double amplitude, std::uint64_t seed) {
+inline std::vector<Vec3d> displaced_positions(const SemiRegularMesh& mesh, const TriangleMesh& base, double amplitude,
+                                              std::uint64_t seed) {
   std::vector<Vec3d> p(base.positions.begin(), base.positions.end());
   p.resize(mesh.num_vertices());
   TestRng rng(seed);

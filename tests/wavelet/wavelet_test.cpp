@@ -58,7 +58,8 @@ void check_perfect_reconstruction(WaveletTransform t, int max_levels = 5) {
         ASSERT_EQ(y.size(), x.size());
         double worst = 0;
         for (std::size_t v = 0; v < x.size(); ++v) worst = std::max(worst, norm(y[v] - x[v]));
-        EXPECT_LE(worst, 1e-12 * diag) << family.name << " J=" << levels << " fraction " << fraction << " " << transform_name(t);
+        EXPECT_LE(worst, 1e-12 * diag) << family.name << " J=" << levels << " fraction " << fraction << " "
+                                       << transform_name(t);
       }
     }
   }
@@ -92,10 +93,10 @@ TEST(Wavelet, RegularButterflyStencilByHand) {
   ASSERT_EQ(mesh.valence(b), 6);
   Stencil s;
   butterfly_stencil(mesh, 0, e, s);
-  std::map<std::uint32_t, double> expected = {
-      {6, 0.5}, {7, 0.5},                                  // the edge
-      {12, 0.125}, {1, 0.125},                             // opposite corners (2,2) and (1,0)
-      {13, -0.0625}, {11, -0.0625}, {2, -0.0625}, {0, -0.0625}};  // wings (3,2) (1,2) (2,0) (0,0)
+  std::map<std::uint32_t, double> expected = {{6, 0.5},      {7, 0.5},    // the edge
+                                              {12, 0.125},   {1, 0.125},  // opposite corners (2,2) and (1,0)
+                                              {13, -0.0625}, {11, -0.0625},
+                                              {2, -0.0625},  {0, -0.0625}};  // wings (3,2) (1,2) (2,0) (0,0)
   EXPECT_EQ(as_map(s), expected);
 }
 
@@ -156,7 +157,7 @@ TEST(Wavelet, PlanarInputHasNoNormalDetails) {
         worst = std::max(worst, std::abs(d.x));
         tangential = std::max(tangential, std::hypot(d.y, d.z));
       }
-      EXPECT_LE(worst, 1e-14) << transform_name(t);  // diag ~1.4: round-off only
+      EXPECT_LE(worst, 1e-14) << transform_name(t);      // diag ~1.4: round-off only
       EXPECT_GT(tangential, 1e-3) << transform_name(t);  // the test has something to say
     }
   }
@@ -321,9 +322,9 @@ TEST(Wavelet, ClosedLoopDetailsBoundTheErrorPerVertex) {
     WaveletCoefficients rounded_scale = open;
     for (Vec3d& p : rounded_scale.scale) p = round_to_step(p);
     WaveletCoefficients closed_q = rounded_scale, open_q = rounded_scale;
-    closed_q.details =
-        closed_loop_details(mesh, x, open, t, rounded_scale.scale, [&](std::uint32_t, int, Vec3d d) { return round_to_step(d); })
-            .value();
+    closed_q.details = closed_loop_details(mesh, x, open, t, rounded_scale.scale, [&](std::uint32_t, int, Vec3d d) {
+                         return round_to_step(d);
+                       }).value();
     for (Vec3d& d : closed_q.details) d = round_to_step(d);
     for (Vec3d& d : open_q.details) d = round_to_step(d);
     const std::vector<Vec3d> yc = inverse_transform(mesh, closed_q, t);
@@ -354,7 +355,6 @@ TEST(Wavelet, ClosedLoopDetailsBoundTheErrorPerVertex) {
     EXPECT_GT(worst_open, (t == WaveletTransform::Butterfly ? 50.0 : 2.0) * worst_closed) << transform_name(t);
   }
 }
-
 
 // The lifting update keeps the coarse Loop control points near the surface:
 // a flat-faced polyhedron (each family's base, refined by midpoints, 4
