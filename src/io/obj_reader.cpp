@@ -71,7 +71,7 @@ Result<TriangleMesh> parse_obj(std::span<const std::uint8_t> bytes) {
       mesh.positions.push_back({values[0], values[1], values[2]});
     } else if (keyword == "f") {
       const std::uint64_t defined = mesh.positions.size();
-      std::uint32_t first = 0, previous = 0;
+      FanTriangulation fan;
       std::uint64_t corners = 0;
       for (std::string_view token = cursor.next_token(); !token.empty(); token = cursor.next_token(), ++corners) {
         const std::size_t slash = token.find('/');
@@ -111,13 +111,7 @@ Result<TriangleMesh> parse_obj(std::span<const std::uint8_t> bytes) {
             max_positive_line = cursor.line_number();
           }
         }
-        const auto current = static_cast<std::uint32_t>(zero_based);
-        if (corners == 0) {
-          first = current;
-        } else if (corners >= 2) {
-          mesh.triangles.push_back({first, previous, current});
-        }
-        previous = current;
+        fan.add(corners, static_cast<std::uint32_t>(zero_based), mesh.triangles);
       }
       if (corners < 3) return cursor.error("face with " + std::to_string(corners) + " corners (at least 3 needed)");
     } else if (!is_keyword(keyword)) {

@@ -101,28 +101,7 @@ Result<TriangleMesh> parse_off(std::span<const std::uint8_t> bytes) {
     if (parse_integer(count_token, corners) != NumberParse::Ok) {
       return cursor.error("invalid face corner count " + quote_token(count_token));
     }
-    if (corners < 3) return cursor.error("face with " + std::to_string(corners) + " corners (at least 3 needed)");
-    std::uint32_t first = 0, previous = 0;
-    for (std::uint64_t c = 0; c < corners; ++c) {
-      const std::string_view token = cursor.next_token();
-      if (token.empty()) {
-        return cursor.error("face has " + std::to_string(c) + " indices, its count says " + std::to_string(corners));
-      }
-      std::int64_t index = 0;
-      const NumberParse parsed = parse_integer(token, index);
-      if (parsed == NumberParse::Invalid) return cursor.error("invalid face index " + quote_token(token));
-      if (parsed == NumberParse::OutOfRange || index < 0 || static_cast<std::uint64_t>(index) >= n_vertices) {
-        return cursor.error("face index " + std::string(token.substr(0, 24)) + " out of range [0, " +
-                            std::to_string(n_vertices) + ")");
-      }
-      const auto current = static_cast<std::uint32_t>(index);
-      if (c == 0) {
-        first = current;
-      } else if (c >= 2) {
-        mesh.triangles.push_back({first, previous, current});
-      }
-      previous = current;
-    }
+    NMC_RETURN_IF_ERROR(read_face_indices(cursor, corners, n_vertices, mesh.triangles));
     // Whatever follows the indices is a per-face colour; it is ignored, but it
     // must be numeric, so a misplaced line is not silently swallowed.
     for (std::string_view token = cursor.next_token(); !token.empty(); token = cursor.next_token()) {

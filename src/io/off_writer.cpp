@@ -17,23 +17,8 @@ std::string serialize_off(const TriangleMesh& mesh) {
   out += ' ';
   append_uint(out, mesh.triangles.size());
   out += " 0\n";
-  for (const Vec3d& p : mesh.positions) {
-    append_double(out, p.x);
-    out += ' ';
-    append_double(out, p.y);
-    out += ' ';
-    append_double(out, p.z);
-    out += '\n';
-  }
-  for (const Triangle& t : mesh.triangles) {
-    out += "3 ";
-    append_uint(out, t[0]);
-    out += ' ';
-    append_uint(out, t[1]);
-    out += ' ';
-    append_uint(out, t[2]);
-    out += '\n';
-  }
+  append_vertex_lines(out, mesh.positions, "");
+  append_triangle_lines(out, mesh.triangles, "3 ", 0);
   return out;
 }
 

@@ -392,7 +392,7 @@ Status read_binary(std::span<const std::uint8_t> bytes, const Header& header, Tr
           continue;
         }
         if (count < 3) return byte_error(at, "face with " + std::to_string(count) + " corners (at least 3 needed)");
-        std::uint32_t first = 0, previous = 0;
+        FanTriangulation fan;
         for (std::int64_t c = 0; c < count; ++c) {
           const std::size_t index_at = reader.position();
           std::int64_t index = 0;
@@ -401,13 +401,7 @@ Status read_binary(std::span<const std::uint8_t> bytes, const Header& header, Tr
             return byte_error(index_at, "face index " + std::to_string(index) + " out of range [0, " +
                                             std::to_string(header.vertex_count) + ")");
           }
-          const auto current = static_cast<std::uint32_t>(index);
-          if (c == 0) {
-            first = current;
-          } else if (c >= 2) {
-            mesh.triangles.push_back({first, previous, current});
-          }
-          previous = current;
+          fan.add(static_cast<std::uint64_t>(c), static_cast<std::uint32_t>(index), mesh.triangles);
         }
       }
       if (is_vertex) mesh.positions.push_back(p);
@@ -462,29 +456,7 @@ Status read_ascii(std::span<const std::uint8_t> bytes, const Header& header, Tri
           }
           continue;
         }
-        if (count < 3) return cursor.error("face with " + std::to_string(count) + " corners (at least 3 needed)");
-        std::uint32_t first = 0, previous = 0;
-        for (std::uint64_t c = 0; c < count; ++c) {
-          const std::string_view item = cursor.next_token();
-          if (item.empty()) {
-            return cursor.error("face has " + std::to_string(c) + " indices, its count says " + std::to_string(count));
-          }
-          std::int64_t index = 0;
-          const NumberParse parsed = parse_integer(item, index);
-          if (parsed == NumberParse::Invalid) return cursor.error("invalid face index " + quote_token(item));
-          if (parsed == NumberParse::OutOfRange || index < 0 ||
-              static_cast<std::uint64_t>(index) >= header.vertex_count) {
-            return cursor.error("face index " + std::string(item.substr(0, 24)) + " out of range [0, " +
-                                std::to_string(header.vertex_count) + ")");
-          }
-          const auto current = static_cast<std::uint32_t>(index);
-          if (c == 0) {
-            first = current;
-          } else if (c >= 2) {
-            mesh.triangles.push_back({first, previous, current});
-          }
-          previous = current;
-        }
+        NMC_RETURN_IF_ERROR(read_face_indices(cursor, count, header.vertex_count, mesh.triangles));
       }
       if (!cursor.line_done()) {
         return cursor.error("unexpected value " + quote_token(cursor.next_token()) + " at the end of a " +

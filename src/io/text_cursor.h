@@ -18,7 +18,9 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <vector>
 
+#include "nmc/mesh.h"
 #include "nmc/status.h"
 
 namespace nmc::detail {
@@ -66,7 +68,8 @@ inline std::string_view strip_plus(std::string_view token) {
 
 enum class NumberParse { Ok, Invalid, OutOfRange };
 
-inline NumberParse parse_double(std::string_view token, double& out) {
+template <typename Number>
+inline NumberParse parse_number(std::string_view token, Number& out) {
   token = strip_plus(token);
   const char* end = token.data() + token.size();
   const auto [ptr, ec] = std::from_chars(token.data(), end, out);
@@ -75,14 +78,11 @@ inline NumberParse parse_double(std::string_view token, double& out) {
   return NumberParse::Ok;
 }
 
+inline NumberParse parse_double(std::string_view token, double& out) { return parse_number(token, out); }
+
 template <typename Int>
 inline NumberParse parse_integer(std::string_view token, Int& out) {
-  token = strip_plus(token);
-  const char* end = token.data() + token.size();
-  const auto [ptr, ec] = std::from_chars(token.data(), end, out);
-  if (ec == std::errc::result_out_of_range) return NumberParse::OutOfRange;
-  if (ec != std::errc() || ptr != end || token.empty()) return NumberParse::Invalid;
-  return NumberParse::Ok;
+  return parse_number(token, out);
 }
 
 // a × b, or false when it does not fit in 64 bits.
@@ -171,5 +171,42 @@ class TextCursor {
   std::string_view format_;
   char comment_;
 };
+
+// A polygon's corners, one at a time, as the fan (first, previous, current)
+// of triangles that every reader makes of a face with more than 3 corners.
+struct FanTriangulation {
+  std::uint32_t first = 0, previous = 0;
+  void add(std::uint64_t corner, std::uint32_t vertex, std::vector<Triangle>& triangles) {
+    if (corner == 0) {
+      first = vertex;
+    } else if (corner >= 2) {
+      triangles.push_back({first, previous, vertex});
+    }
+    previous = vertex;
+  }
+};
+
+// The `corners` indices of a face on the cursor's line (OFF and ascii PLY),
+// each in [0, n_vertices), appended to `triangles` as a fan.
+inline Status read_face_indices(TextCursor& cursor, std::uint64_t corners, std::uint64_t n_vertices,
+                                std::vector<Triangle>& triangles) {
+  if (corners < 3) return cursor.error("face with " + std::to_string(corners) + " corners (at least 3 needed)");
+  FanTriangulation fan;
+  for (std::uint64_t c = 0; c < corners; ++c) {
+    const std::string_view token = cursor.next_token();
+    if (token.empty()) {
+      return cursor.error("face has " + std::to_string(c) + " indices, its count says " + std::to_string(corners));
+    }
+    std::int64_t index = 0;
+    const NumberParse parsed = parse_integer(token, index);
+    if (parsed == NumberParse::Invalid) return cursor.error("invalid face index " + quote_token(token));
+    if (parsed == NumberParse::OutOfRange || index < 0 || static_cast<std::uint64_t>(index) >= n_vertices) {
+      return cursor.error("face index " + std::string(token.substr(0, 24)) + " out of range [0, " +
+                          std::to_string(n_vertices) + ")");
+    }
+    fan.add(c, static_cast<std::uint32_t>(index), triangles);
+  }
+  return ok_status();
+}
 
 }  // namespace nmc::detail
