@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <utility>
 
+#include "mesh/edge_key.h"
+
 namespace nmc {
 
 std::vector<std::uint8_t> boundary_edge_mask(std::span<const Triangle> triangles) {
@@ -24,6 +26,27 @@ std::vector<std::uint8_t> boundary_edge_mask(std::span<const Triangle> triangles
     i = j;
   }
   return mask;
+}
+
+EdgeCensus edge_census(std::span<const Triangle> triangles, std::size_t num_vertices) {
+  std::vector<std::uint64_t> keys;
+  keys.reserve(3 * triangles.size());
+  for (const Triangle& t : triangles)
+    for (std::size_t k = 0; k < 3; ++k) keys.push_back(undirected_edge_key(t[k], t[k == 2 ? 0 : k + 1]));
+  std::sort(keys.begin(), keys.end());
+  EdgeCensus census;
+  census.boundary_edges_at.assign(num_vertices, 0);
+  for (std::size_t i = 0; i < keys.size();) {
+    std::size_t j = i;
+    while (j < keys.size() && keys[j] == keys[i]) ++j;
+    ++census.edges;
+    if (j - i == 1) {
+      ++census.boundary_edges_at[keys[i] >> 32];
+      ++census.boundary_edges_at[keys[i] & 0xffffffffu];
+    }
+    i = j;
+  }
+  return census;
 }
 
 }  // namespace nmc

@@ -2,6 +2,7 @@
 // triangle.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -13,5 +14,16 @@ namespace nmc {
 // Per triangle, bit k set when its edge k (corner k to corner k+1) is a
 // boundary edge. Deterministic (a sort of the edge keys, no hashing).
 std::vector<std::uint8_t> boundary_edge_mask(std::span<const Triangle> triangles);
+
+// The edges of a triangle soup over vertices [0, num_vertices): how many
+// distinct undirected edges, and per vertex how many boundary edges end
+// there. With V the vertices the triangles use, V − edges + triangles is the
+// Euler characteristic (1 for a disk), and a boundary without pinches has 2
+// boundary edges at each of its vertices. \pre every index < num_vertices.
+struct EdgeCensus {
+  std::size_t edges = 0;
+  std::vector<int> boundary_edges_at;
+};
+EdgeCensus edge_census(std::span<const Triangle> triangles, std::size_t num_vertices);
 
 }  // namespace nmc

@@ -13,6 +13,7 @@
 #include <unordered_set>
 #include <utility>
 
+#include "mesh/boundary_edges.h"
 #include "mesh/edge_key.h"
 
 namespace nmc {
@@ -253,7 +254,7 @@ std::optional<InputPatch> InputPatch::grow(const TriangleMesh& input,
     }
     if (tris.size() > max_triangles) return std::nullopt;
   }
-  // Euler characteristic 1 for a disk with one boundary loop.
+  // A disk with one boundary loop: Euler characteristic 1 (checked below).
   InputPatch patch;
   patch.input_ = &input;
   std::sort(tris.begin(), tris.end());
@@ -262,13 +263,6 @@ std::optional<InputPatch> InputPatch::grow(const TriangleMesh& input,
     for (std::uint32_t v : input.triangles[t]) patch.vertices_.push_back(v);
   std::sort(patch.vertices_.begin(), patch.vertices_.end());
   patch.vertices_.erase(std::unique(patch.vertices_.begin(), patch.vertices_.end()), patch.vertices_.end());
-  std::unordered_set<std::uint64_t> edges;
-  for (std::uint32_t t : tris)
-    for (int k = 0; k < 3; ++k)
-      edges.insert(undirected_edge_key(input.triangles[t][k], input.triangles[t][(k + 1) % 3]));
-  const auto chi = static_cast<long long>(patch.vertices_.size()) - static_cast<long long>(edges.size()) +
-                   static_cast<long long>(tris.size());
-  if (chi != 1) return std::nullopt;
   // The patch in local vertex indices (patch.vertices_ order).
   auto local = [&](std::uint32_t v) {
     return static_cast<std::uint32_t>(std::lower_bound(patch.vertices_.begin(), patch.vertices_.end(), v) -
@@ -280,6 +274,10 @@ std::optional<InputPatch> InputPatch::grow(const TriangleMesh& input,
     const Triangle& u = input.triangles[t];
     local_triangles.push_back({local(u[0]), local(u[1]), local(u[2])});
   }
+  const auto chi = static_cast<long long>(patch.vertices_.size()) -
+                   static_cast<long long>(edge_census(local_triangles, patch.vertices_.size()).edges) +
+                   static_cast<long long>(tris.size());
+  if (chi != 1) return std::nullopt;
   std::vector<Vec3d> local_positions;
   local_positions.reserve(patch.vertices_.size());
   for (std::uint32_t v : patch.vertices_) local_positions.push_back(input.positions[v]);

@@ -15,7 +15,7 @@
 #include <span>
 #include <utility>
 
-#include "mesh/edge_key.h"
+#include "mesh/boundary_edges.h"
 #include "remesh/kernel_point.h"
 #include "remesh/patch_flatten.h"
 #include "wavelet/stencil.h"
@@ -603,30 +603,12 @@ class Untangler {
     // A disk (V - E + F = 1) whose boundary edges (one face) pass exactly
     // through the non-members, each on two of them (no pinch).
     {
-      std::vector<std::uint64_t> edges;
-      for (const Triangle& t : region)
-        for (int k = 0; k < 3; ++k) {
-          const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-          edges.push_back(undirected_edge_key(a, b));
-        }
-      std::sort(edges.begin(), edges.end());
-      std::vector<int> boundary_edges(vertices.size(), 0);
-      std::size_t distinct = 0;
-      for (std::size_t i = 0; i < edges.size();) {
-        std::size_t j = i;
-        while (j < edges.size() && edges[j] == edges[i]) ++j;
-        ++distinct;
-        if (j - i == 1) {
-          ++boundary_edges[edges[i] >> 32];
-          ++boundary_edges[edges[i] & 0xffffffffu];
-        }
-        i = j;
-      }
-      const auto chi = static_cast<long long>(vertices.size()) - static_cast<long long>(distinct) +
+      const EdgeCensus census = edge_census(region, vertices.size());
+      const auto chi = static_cast<long long>(vertices.size()) - static_cast<long long>(census.edges) +
                        static_cast<long long>(region.size());
       if (chi != 1) return false;
       for (std::size_t i = 0; i < vertices.size(); ++i)
-        if (boundary_edges[i] != (i < members.size() ? 0 : 2)) return false;
+        if (census.boundary_edges_at[i] != (i < members.size() ? 0 : 2)) return false;
     }
     // The input under the region: the triangles nearest its vertices, grown.
     std::vector<std::uint32_t> nearest(vertices.size());
