@@ -47,6 +47,7 @@ add_test(NAME package_consumer
 set_tests_properties(package_consumer PROPERTIES LABELS "package;slow" TIMEOUT 600)
 
 # The house format (.clang-format): fails when a source differs from what
-# clang-format 14 makes of it (`make format` rewrites them).
+# clang-format 14 makes of it (`make format` rewrites them); skipped where
+# clang-format-14 is missing (exit 2; scripts/install-deps.sh installs it).
 add_test(NAME format_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
-set_tests_properties(format_check PROPERTIES LABELS "style" TIMEOUT 300)
+set_tests_properties(format_check PROPERTIES LABELS "style" TIMEOUT 300 SKIP_RETURN_CODE 2)

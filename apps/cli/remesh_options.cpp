@@ -32,6 +32,12 @@ void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string
   app.add_flag_function(
       "--no-untangle", [&options](std::int64_t) { options.untangle = false; },
       prefix + "no untangling: leave the vertices of faces still turned over at the end where they are");
+  app.add_option("--feature-angle", options.feature_angle_deg,
+                 prefix +
+                     "base simplification: keep vertices on creases whose faces' normals differ by more than DEG "
+                     "degrees (0: none; --base-choice remesh tries 60 when flipped faces remain)")
+      ->check(CLI::Range(0.0, 179.999))
+      ->capture_default_str();
   // The default is the caller's: remesh for nmc remesh, coding elsewhere.
   // `options` outlives the parse (it lives in the command's argument struct).
   app.add_option_function<std::string>(
@@ -65,7 +71,8 @@ nlohmann::json remesh_stats_json(const RemeshStats& s, BaseChoice choice) {
           {"fit_vertices", s.fit_vertices},
           {"unfolded_vertices", s.unfolded_vertices},
           {"untangled_vertices", s.untangled_vertices},
-          {"refine_fallback_threshold", s.refine_fallback_threshold}};
+          {"refine_fallback_threshold", s.refine_fallback_threshold},
+          {"feature_angle_deg", s.feature_angle_deg}};
 }
 
 }  // namespace nmc::cli

@@ -61,7 +61,10 @@ enum class BaseChoice : std::uint8_t {
   // thresholds of 5 %, then 3 % (refine_fallback_threshold: past it, faces
   // with a non-normal corner are no longer split, which leaves the
   // untangling budget), relaxed as chosen and the other way, kept if it has
-  // fewer and stays within 3 dB (with piercing and untangling on).
+  // fewer and stays within 3 dB (with piercing and untangling on). If faces
+  // are still turned over, the whole choice runs again over bases that keep
+  // the input's creases (feature_angle_deg 60°, unless one is given), kept
+  // if it has fewer and measures within 3 dB of the other.
   Remesh,
 };
 
@@ -82,6 +85,12 @@ struct RemeshOptions {
   // BaseChoice::Remesh also tries thresholds of its own, below this one,
   // when flipped faces remain.
   double refine_fallback_threshold = 1.0;
+  // Feature edges of the base simplification, [0, 180) degrees (0: none): an
+  // input edge whose faces' normals are more than this apart is a crease
+  // that the base's collapses keep their vertices on, so that base edges
+  // follow it (CAD-like inputs). BaseChoice::Remesh tries 60° of its own
+  // when flipped faces remain after its other retries.
+  double feature_angle_deg = 0;
   bool quiet = true;  // progress on stderr
   Status validate() const;
 };
@@ -112,6 +121,10 @@ struct RemeshStats {
   // RemeshOptions::refine_fallback_threshold, or one of the remesh choice's
   // own where its retry kept that (1: none).
   double refine_fallback_threshold = 1.0;
+  // The base simplification's feature angle the kept remesh had
+  // (RemeshOptions::feature_angle_deg, or the remesh choice's 60° where its
+  // retry kept that; 0: none).
+  double feature_angle_deg = 0;
   // Wall seconds: the chosen base's simplification, the kept candidate's fit
   // and untangling, and the rest of the stage in `refine` (refinement, every
   // other candidate remesh and its measurement, fit and untangling, and the

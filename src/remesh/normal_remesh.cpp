@@ -145,6 +145,13 @@ constexpr double kRefineThresholds[] = {0.05, 0.03};
 // A remesh with a threshold is kept only within this RMS ratio (3 dB) of the
 // one without.
 constexpr double kRefineThresholdRms = 1.4125375446227544;
+// The remesh choice's last retry: bases whose collapses keep the input's
+// creases (RemeshOptions::feature_angle_deg), for inputs with sharp features
+// where the other retries leave faces turned over. Fandisk (2026-12-23):
+// 3 flipped faces at 77.66 dB -> 0 at 78.81 (160 base vertices); 45° gave 0
+// at 78.40, 30° and 80° (at a lighter plane weight) 0 and 1; the weights
+// are in simplify.cpp (kFeatureWeight).
+constexpr double kRetryFeatureAngle = 60.0;
 // A larger candidate replaces a smaller one only if its remesh is at least
 // 0.5 dB closer to the input (RMS ratio 10^(-0.5/20)): the base's positions
 // and connectivity are bytes at the lowest rates. Measured with "lowest RMS
@@ -1149,6 +1156,8 @@ Status RemeshOptions::validate() const {
   if (!(max_error >= 0) || max_error > 1) return invalid_argument("remesh: max-error out of range [0, 1]");
   if (!(refine_fallback_threshold >= 0) || refine_fallback_threshold > 1)
     return invalid_argument("remesh: refine-fallback-threshold out of range [0, 1]");
+  if (!(feature_angle_deg >= 0) || !(feature_angle_deg < 180))
+    return invalid_argument("remesh: feature-angle out of range [0, 180)");
   return ok_status();
 }
 
@@ -1172,9 +1181,11 @@ Result<RemeshResult> remesh_with_base(const TriangleMesh& input, const CleanMesh
   SimplifyOptions simplify_options;
   simplify_options.target_vertices = base_vertices;
   if (!relax) simplify_options.relax_sweeps = 0;
+  simplify_options.feature_angle_deg = options.feature_angle_deg;
   NMC_ASSIGN_OR_RETURN(BaseDomain domain, simplify_to_base(clean.mesh, simplify_options));
   RemeshResult result;
   result.stats.refine_fallback_threshold = refine_threshold;
+  result.stats.feature_angle_deg = options.feature_angle_deg;
   result.stats.seconds_simplify = elapsed(start);
   result.stats.input_vertices = count_referenced_vertices(input);
   result.stats.split_bowties = clean.split_bowties;
@@ -1224,6 +1235,7 @@ Result<RemeshResult> remesh_with_base(const TriangleMesh& input, const CleanMesh
 
 Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOptions& options) {
   NMC_RETURN_IF_ERROR(options.validate());
+  const auto start = std::chrono::steady_clock::now();  // the stage's times add up to the call (RemeshStats)
   try {
     NMC_ASSIGN_OR_RETURN(CleanMesh clean, clean_input(input));
     if (!options.quiet) std::fprintf(stderr, "nmc: remesh: %zu vertices\n", clean.mesh.positions.size());
@@ -1244,7 +1256,6 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
     // second of a pair is computed speculatively and quietly, and the
     // candidates are then judged one by one in order, exactly as if they had
     // run one after the other (same result, same bytes).
-    const auto start = std::chrono::steady_clock::now();
     const double root = std::sqrt(static_cast<double>(clean.mesh.positions.size()));
     struct Candidate {
       RemeshResult result;
@@ -1473,6 +1484,28 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
           if (again->result.stats.flipped_faces < pool[chosen].result.stats.flipped_faces)
             pool[chosen] = std::move(again).value();
         }
+    }
+    // Still turned over: the whole choice again over bases that keep the
+    // input's creases; kept if it has fewer flipped faces and its final
+    // remesh measures within kRefineThresholdRms of the kept one.
+    if (remesh_choice && options.pierce && options.untangle && options.feature_angle_deg == 0 &&
+        pool[chosen].result.stats.flipped_faces > 0) {
+      if (!options.quiet)
+        std::fprintf(stderr, "nmc: remesh: %zu flipped faces: the choice again, creases over %.0f deg kept\n",
+                     pool[chosen].result.stats.flipped_faces, kRetryFeatureAngle);
+      RemeshOptions with_features = options;
+      with_features.feature_angle_deg = kRetryFeatureAngle;
+      NMC_ASSIGN_OR_RETURN(RemeshResult creased, normal_remesh(input, with_features));
+      if (creased.stats.flipped_faces < pool[chosen].result.stats.flipped_faces) {
+        MetricOptions metric;
+        metric.samples = kSelectionSamples;
+        const RemeshResult& kept = pool[chosen].result;
+        NMC_ASSIGN_OR_RETURN(ErrorReport kept_error,
+                             measure_error(input, kept.surface->mesh.extract(kept.surface->positions), metric));
+        NMC_ASSIGN_OR_RETURN(ErrorReport creased_error,
+                             measure_error(input, creased.surface->mesh.extract(creased.surface->positions), metric));
+        if (creased_error.rms <= kRefineThresholdRms * kept_error.rms) pool[chosen].result = std::move(creased);
+      }
     }
     RemeshResult& best = pool[chosen].result;
     // The stage's wall time: every candidate's remesh and measurement, the

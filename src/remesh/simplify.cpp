@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "mesh/boundary_edges.h"
+#include "mesh/edge_key.h"
 #include "metric/point_triangle.h"
 
 namespace nmc {
@@ -127,6 +128,13 @@ constexpr double kMinQuality = 0.2;
 // simplification goes on with this limit: a base that large costs more
 // bytes than a low-rate stream holds.
 constexpr double kFallbackMinQuality = 0.05;
+// The feature planes' weight (SimplifyOptions::feature_angle_deg), per
+// squared edge length; the boundary's is 10. Measured on fandisk's remesh
+// choice (flipped faces at 60°, the retry's angle): 1 / 10 / 100 / 300 /
+// 1,000 / 2,000 / 3,000 / 5,000 / 10,000 give 2 / 1 / 1 / 5 / 0 / 68 / 0 /
+// 13 / 22, the base size chosen moving with it (16 to 563 vertices); 3,000
+// also gives 0 at 45° (78.40 dB), 1,000 at 30° and 80° 0 and 1.
+constexpr double kFeatureWeight = 3000.0;
 constexpr double kMinNormalDot = 0.2;  // new face normal vs the one it replaces (cos ~78°)
 // Relaxation (relax_vertex()): the feature guard. A base vertex's position
 // before relaxation must stay within kRelaxFeatureGap times its ring's mean
@@ -166,6 +174,7 @@ class Simplifier {
   bool ring_of(std::uint32_t v, Ring& ring) const;
   bool try_collapse(std::uint32_t v, std::uint32_t u, const Ring& ring);
   void push_best(std::uint32_t v);
+  void add_feature_planes();
   void relax();
   bool relax_vertex(std::uint32_t b);
   std::size_t valence(std::uint32_t v) const { return vfaces_[v].size() + (boundary_[v] ? 1 : 0); }
@@ -185,6 +194,46 @@ class Simplifier {
   std::size_t collapses_ = 0, relax_moves_ = 0;
   std::vector<Vec3d> origin_;  // relax(): base vertex -> its position before relaxation
 };
+
+// Feature edges (SimplifyOptions::feature_angle_deg): each interior edge
+// (two faces; the input is a manifold) whose faces' unit normals are more
+// than the angle apart gives both its ends the plane through it
+// perpendicular to each face. Faces of zero area have no normal and make no
+// feature. Deterministic: the edges in sorted key order.
+void Simplifier::add_feature_planes() {
+  const double cos_max = std::cos(options_.feature_angle_deg * std::numbers::pi / 180.0);
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> edges;  // (undirected key, 3 * face + k)
+  edges.reserve(3 * faces_.size());
+  for (std::uint32_t f = 0; f < faces_.size(); ++f)
+    for (std::uint32_t k = 0; k < 3; ++k)
+      edges.push_back({undirected_edge_key(faces_[f][k], faces_[f][k == 2 ? 0 : k + 1]), 3 * f + k});
+  std::sort(edges.begin(), edges.end());
+  auto unit_normal = [&](std::uint32_t f) {
+    const Triangle& t = faces_[f];
+    const Vec3d n = cross(in_.positions[t[1]] - in_.positions[t[0]], in_.positions[t[2]] - in_.positions[t[0]]);
+    const double l = norm(n);
+    return l > 0 ? n / l : Vec3d{};
+  };
+  for (std::size_t i = 0; i + 1 < edges.size(); ++i) {
+    if (edges[i].first != edges[i + 1].first) continue;
+    const std::uint32_t f = edges[i].second / 3, g = edges[i + 1].second / 3;
+    const Vec3d nf = unit_normal(f), ng = unit_normal(g);
+    if (nf == Vec3d{} || ng == Vec3d{} || !(dot(nf, ng) < cos_max)) continue;
+    const int k = static_cast<int>(edges[i].second % 3);
+    const std::uint32_t a = faces_[f][k], b = faces_[f][next3(k)];
+    const Vec3d e = in_.positions[b] - in_.positions[a];
+    const double w = kFeatureWeight * squared_norm(e);
+    for (const Vec3d& n : {nf, ng}) {
+      Vec3d side = cross(e, n);
+      const double l = norm(side);
+      if (!(l > 0)) continue;
+      side = side / l;
+      quadric_[a].add_plane(side, -dot(side, in_.positions[a]), w);
+      quadric_[b].add_plane(side, -dot(side, in_.positions[a]), w);
+    }
+    ++i;  // the pair's second half
+  }
+}
 
 bool Simplifier::ring_of(std::uint32_t v, Ring& ring) const {
   ring.faces.clear();
@@ -582,6 +631,7 @@ Status Simplifier::run(BaseDomain& out) {
       quadric_[t[next3(c)]].add_plane(side, -dot(side, in_.positions[t[c]]), w);
     }
   }
+  if (options_.feature_angle_deg > 0) add_feature_planes();
   std::size_t target = options_.target_vertices;
   if (target == 0)
     target = std::max<std::size_t>(4, static_cast<std::size_t>(0.5 * std::sqrt(static_cast<double>(nv))));

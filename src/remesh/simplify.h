@@ -49,6 +49,13 @@ struct SimplifyOptions {
   // only raises the local worst quality, and more of them drift on the
   // small fertility. docs/RESULTS.md §3 has the table with the final rule.
   int relax_sweeps = 2;
+  // Feature edges: an interior edge whose two faces' normals differ by more
+  // than this angle (degrees; 0: none) adds, at both its ends, the plane
+  // through it perpendicular to each of its faces, as the boundary's edges
+  // do (weight kFeatureWeight · |e|²): a collapse that takes a vertex off the
+  // crease costs as much as moving the boundary. Then the base's edges
+  // follow the creases, and piercing from its faces stays on one side.
+  double feature_angle_deg = 0;
 };
 
 struct BaseDomain {

@@ -207,8 +207,9 @@ TEST(Cli, RemeshTheMoleculeToNrmAndMesh) {
   for (const char* key :
        {"base_vertices", "base_relaxed", "levels", "vertices", "faces", "non_normal", "non_normal_fraction", "rms_rel",
         "max_rel", "psnr_db", "seconds", "fit_vertices", "fit_rms_offset_rel", "fit_max_offset_rel", "flipped_faces",
-        "unfolded_vertices", "untangled_vertices"})
+        "unfolded_vertices", "untangled_vertices", "refine_fallback_threshold", "feature_angle_deg"})
     EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["feature_angle_deg"].get<double>(), 0.0);  // none asked; the molecule has no flipped face to retry
   EXPECT_TRUE(j["seconds"].contains("fit"));
   EXPECT_TRUE(j["seconds"].contains("untangle"));
   const int input_vertices = j["input_vertices"].get<int>();

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -134,6 +135,78 @@ double base_quality(const TriangleMesh& m, std::size_t f) {
               c = m.positions[m.triangles[f][2]];
   const double s = squared_norm(b - a) + squared_norm(c - b) + squared_norm(a - c);
   return 2.0 * std::sqrt(3.0) * norm(cross(b - a, c - a)) / s;
+}
+
+// A cube of side 2 whose six faces are n x n grids of squares, each split
+// by a diagonal, the grids welded along the cube's edges: 12 creases of 90°.
+TriangleMesh make_grid_cube(int n) {
+  TriangleMesh m;
+  std::map<std::array<long, 3>, std::uint32_t> index;  // grid point (in units of 2/n) -> vertex
+  auto vertex = [&](std::array<long, 3> g) {
+    auto [it, fresh] = index.try_emplace(g, static_cast<std::uint32_t>(m.positions.size()));
+    if (fresh)
+      m.positions.push_back({2.0 * static_cast<double>(g[0]) / n - 1, 2.0 * static_cast<double>(g[1]) / n - 1,
+                             2.0 * static_cast<double>(g[2]) / n - 1});
+    return it->second;
+  };
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          auto at = [&](int a, int b) {
+            std::array<long, 3> g{};
+            g[static_cast<std::size_t>(axis)] = side * n;
+            g[static_cast<std::size_t>(u)] = a;
+            g[static_cast<std::size_t>(w)] = b;
+            return vertex(g);
+          };
+          const std::uint32_t p00 = at(i, j), p10 = at(i + 1, j), p11 = at(i + 1, j + 1), p01 = at(i, j + 1);
+          // (u, w, axis) is right-handed: counter-clockwise seen from +axis.
+          if (side == 1) {
+            m.triangles.push_back({p00, p10, p11});
+            m.triangles.push_back({p00, p11, p01});
+          } else {
+            m.triangles.push_back({p00, p11, p10});
+            m.triangles.push_back({p00, p01, p11});
+          }
+        }
+    }
+  return m;
+}
+
+// Feature edges (SimplifyOptions::feature_angle_deg) keep the base's
+// vertices on the cube's creases (points with two coordinates at ±1).
+// Measured (2026-12-23, 12 x 12 grids, 866 vertices), base vertices on
+// creases without / with 60°: 30 base vertices 9 / 22, 60: 20 / 38, 100:
+// 34 / 49, 200: 51 / 76. It is a weight, not a rule: base triangles whose
+// corners share no face plane (cutting a crease) fall from 26 / 25 / 22 / 22
+// to 15 / 17 / 23 / 15 of 56 / 116 / 196 / 396.
+TEST(Simplify, FeatureEdgesKeepTheBaseOnTheCreases) {
+  const TriangleMesh cube = make_grid_cube(12);
+  ASSERT_EQ(cube.positions.size(), 866u);  // 6 * 13^2 - 12 * 13 + 8
+  auto on_crease = [](const BaseDomain& d) {
+    std::size_t n = 0;
+    for (const Vec3d& p : d.base.positions)
+      n += (std::abs(p.x) == 1.0) + (std::abs(p.y) == 1.0) + (std::abs(p.z) == 1.0) >= 2;
+    return n;
+  };
+  for (std::size_t target : {30, 60, 100, 200}) {
+    SCOPED_TRACE(target);
+    SimplifyOptions plain;
+    plain.target_vertices = target;
+    SimplifyOptions creased = plain;
+    creased.feature_angle_deg = 60;
+    const BaseDomain without = simplify_to_base(cube, plain).value();
+    const BaseDomain with = simplify_to_base(cube, creased).value();
+    std::printf("%zu base vertices: %zu on creases without features, %zu with\n", target, on_crease(without),
+                on_crease(with));
+    EXPECT_EQ(with.base.positions.size(), target);
+    EXPECT_GE(static_cast<double>(on_crease(with)), 1.3 * static_cast<double>(on_crease(without)));
+  }
+  RemeshOptions remesh_bad;
+  remesh_bad.feature_angle_deg = 180;
+  EXPECT_FALSE(normal_remesh(cube, remesh_bad).ok());
 }
 
 TEST(Simplify, RelaxationImprovesTheWorstBaseTriangles) {
@@ -382,13 +455,14 @@ TEST(NormalRemesh, FallbackThresholdSpendsTheBudgetAwayFromFallbacks) {
   EXPECT_FALSE(normal_remesh(input, bad).ok());
 }
 
-// The remesh choice's retry (normal_remesh.cpp, kRefineThresholds) on the
-// one shared mesh whose chosen candidate keeps flipped faces without it:
-// fandisk's sharp creases. The coding choice at the same base size has
-// neither the retry nor the untangling's region stage. Measured
-// (2026-12-23): the remesh choice keeps 64 base vertices refined with the
-// threshold 5 %, 3 flipped faces, 77.66 dB; the coding choice at 64, 38
-// faces. Also checks that the four stage times add up to the call's wall
+// The remesh choice's retries (normal_remesh.cpp: kRefineThresholds, then
+// kRetryFeatureAngle) on the one shared mesh whose chosen candidate keeps
+// flipped faces without them: fandisk's sharp creases. The coding choice at
+// the same base size has neither retry nor the untangling's region stage.
+// Measured (2026-12-23): the remesh choice keeps 160 base vertices from
+// the creased retry, no flipped face, 78.81 dB (before that retry: 64 base
+// vertices, threshold 5 %, 3 faces); the coding choice at 160, 71 faces.
+// Also checks that the four stage times add up to the call's wall
 // time (the retries are counted in `refine`).
 TEST(NormalRemesh, SlowRemeshChoiceRetriesWhereFacesStayTurnedOver) {
   const std::string path = test::shared_mesh_path("fandisk.off");
@@ -407,13 +481,16 @@ TEST(NormalRemesh, SlowRemeshChoiceRetriesWhereFacesStayTurnedOver) {
   forced.base_vertices = s.base_vertices;
   Result<RemeshResult> plain = normal_remesh(*input, forced);
   ASSERT_TRUE(plain.ok()) << plain.status().message();
-  std::printf("remesh choice: base %zu, threshold %.2f, %zu flipped faces; coding choice: base %zu, %zu\n",
-              s.base_vertices, s.refine_fallback_threshold, s.flipped_faces, plain->stats.base_vertices,
-              plain->stats.flipped_faces);
-  EXPECT_LT(s.refine_fallback_threshold, 1.0);  // the retry's remesh was kept
+  std::printf(
+      "remesh choice: base %zu, threshold %.2f, feature angle %.0f, %zu flipped faces; coding choice: base "
+      "%zu, %zu\n",
+      s.base_vertices, s.refine_fallback_threshold, s.feature_angle_deg, s.flipped_faces, plain->stats.base_vertices,
+      plain->stats.flipped_faces);
+  EXPECT_EQ(s.feature_angle_deg, 60.0);  // the creased retry's remesh was kept
+  EXPECT_EQ(plain->stats.feature_angle_deg, 0.0);
   EXPECT_DOUBLE_EQ(plain->stats.refine_fallback_threshold, 1.0);
-  EXPECT_LE(s.flipped_faces, 6u);
-  EXPECT_LT(4 * s.flipped_faces, plain->stats.flipped_faces);
+  EXPECT_EQ(s.flipped_faces, 0u);
+  EXPECT_GT(plain->stats.flipped_faces, 0u);
   const double stages = s.seconds_simplify + s.seconds_refine + s.seconds_fit + s.seconds_untangle;
   std::printf("stages %.2f s, wall %.2f s\n", stages, wall);
   EXPECT_NEAR(stages, wall, 0.05 * wall + 0.2);
