@@ -38,20 +38,65 @@ std::vector<Shape> shapes() {
           {"two-spheres", make_two_spheres(3)},     {"molecule", generate_molecule(molecule).value()}};
 }
 
+// A cube of side 2 whose six faces are n x n grids of squares, each split
+// by a diagonal, the grids welded along the cube's edges: 12 creases of 90°.
+TriangleMesh make_grid_cube(int n) {
+  TriangleMesh m;
+  std::map<std::array<long, 3>, std::uint32_t> index;  // grid point (in units of 2/n) -> vertex
+  auto vertex = [&](std::array<long, 3> g) {
+    auto [it, fresh] = index.try_emplace(g, static_cast<std::uint32_t>(m.positions.size()));
+    if (fresh)
+      m.positions.push_back({2.0 * static_cast<double>(g[0]) / n - 1, 2.0 * static_cast<double>(g[1]) / n - 1,
+                             2.0 * static_cast<double>(g[2]) / n - 1});
+    return it->second;
+  };
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          auto at = [&](int a, int b) {
+            std::array<long, 3> g{};
+            g[static_cast<std::size_t>(axis)] = side * n;
+            g[static_cast<std::size_t>(u)] = a;
+            g[static_cast<std::size_t>(w)] = b;
+            return vertex(g);
+          };
+          const std::uint32_t p00 = at(i, j), p10 = at(i + 1, j), p11 = at(i + 1, j + 1), p01 = at(i, j + 1);
+          // (u, w, axis) is right-handed: counter-clockwise seen from +axis.
+          if (side == 1) {
+            m.triangles.push_back({p00, p10, p11});
+            m.triangles.push_back({p00, p11, p01});
+          } else {
+            m.triangles.push_back({p00, p11, p10});
+            m.triangles.push_back({p00, p01, p11});
+          }
+        }
+    }
+  return m;
+}
+
+// Also with feature edges (they change the collapses' costs, not the rules
+// that keep the topology), and on the creased cube.
 TEST(Simplify, BaseKeepsTopologyOnEveryFamily) {
-  for (const Shape& s : shapes()) {
-    SCOPED_TRACE(s.name);
-    Result<BaseDomain> d = simplify_to_base(s.mesh, {});
-    ASSERT_TRUE(d.ok()) << d.status().message();
-    MeshInfo in = compute_mesh_info(s.mesh), base = compute_mesh_info(d->base);
-    EXPECT_EQ(base.genus, in.genus);
-    EXPECT_EQ(base.boundary_loops, in.boundary_loops);
-    EXPECT_EQ(base.components, in.components);
-    EXPECT_EQ(base.non_manifold_edges + base.non_manifold_vertices, 0u);
-    EXPECT_TRUE(base.consistently_oriented);
-    EXPECT_LT(base.referenced_vertices, in.referenced_vertices / 4);
-    EXPECT_TRUE(SemiRegularMesh::from_base(d->base).ok());
-  }
+  std::vector<Shape> all = shapes();
+  all.push_back({"grid-cube", make_grid_cube(12)});
+  for (const Shape& s : all)
+    for (double feature_angle : {0.0, 60.0}) {
+      SCOPED_TRACE(std::string(s.name) + (feature_angle > 0 ? ", feature edges" : ""));
+      SimplifyOptions options;
+      options.feature_angle_deg = feature_angle;
+      Result<BaseDomain> d = simplify_to_base(s.mesh, options);
+      ASSERT_TRUE(d.ok()) << d.status().message();
+      MeshInfo in = compute_mesh_info(s.mesh), base = compute_mesh_info(d->base);
+      EXPECT_EQ(base.genus, in.genus);
+      EXPECT_EQ(base.boundary_loops, in.boundary_loops);
+      EXPECT_EQ(base.components, in.components);
+      EXPECT_EQ(base.non_manifold_edges + base.non_manifold_vertices, 0u);
+      EXPECT_TRUE(base.consistently_oriented);
+      EXPECT_LT(base.referenced_vertices, in.referenced_vertices / 4);
+      EXPECT_TRUE(SemiRegularMesh::from_base(d->base).ok());
+    }
 }
 
 // An iso-surface full of slivers reaches the automatic base size (0.5·√V):
@@ -135,44 +180,6 @@ double base_quality(const TriangleMesh& m, std::size_t f) {
               c = m.positions[m.triangles[f][2]];
   const double s = squared_norm(b - a) + squared_norm(c - b) + squared_norm(a - c);
   return 2.0 * std::sqrt(3.0) * norm(cross(b - a, c - a)) / s;
-}
-
-// A cube of side 2 whose six faces are n x n grids of squares, each split
-// by a diagonal, the grids welded along the cube's edges: 12 creases of 90°.
-TriangleMesh make_grid_cube(int n) {
-  TriangleMesh m;
-  std::map<std::array<long, 3>, std::uint32_t> index;  // grid point (in units of 2/n) -> vertex
-  auto vertex = [&](std::array<long, 3> g) {
-    auto [it, fresh] = index.try_emplace(g, static_cast<std::uint32_t>(m.positions.size()));
-    if (fresh)
-      m.positions.push_back({2.0 * static_cast<double>(g[0]) / n - 1, 2.0 * static_cast<double>(g[1]) / n - 1,
-                             2.0 * static_cast<double>(g[2]) / n - 1});
-    return it->second;
-  };
-  for (int axis = 0; axis < 3; ++axis)
-    for (int side = 0; side < 2; ++side) {
-      const int u = (axis + 1) % 3, w = (axis + 2) % 3;
-      for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) {
-          auto at = [&](int a, int b) {
-            std::array<long, 3> g{};
-            g[static_cast<std::size_t>(axis)] = side * n;
-            g[static_cast<std::size_t>(u)] = a;
-            g[static_cast<std::size_t>(w)] = b;
-            return vertex(g);
-          };
-          const std::uint32_t p00 = at(i, j), p10 = at(i + 1, j), p11 = at(i + 1, j + 1), p01 = at(i, j + 1);
-          // (u, w, axis) is right-handed: counter-clockwise seen from +axis.
-          if (side == 1) {
-            m.triangles.push_back({p00, p10, p11});
-            m.triangles.push_back({p00, p11, p01});
-          } else {
-            m.triangles.push_back({p00, p11, p10});
-            m.triangles.push_back({p00, p01, p11});
-          }
-        }
-    }
-  return m;
 }
 
 // Feature edges (SimplifyOptions::feature_angle_deg) keep the base's
