@@ -36,7 +36,14 @@ void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string
                  prefix +
                      "base simplification: keep vertices on creases whose faces' normals differ by more than DEG "
                      "degrees (0: none; --base-choice remesh tries 60 when flipped faces remain)")
-      ->check(CLI::Range(0.0, 179.999))
+      ->check(CLI::Validator(
+          [](const std::string& text) {
+            double value = 0;
+            return CLI::detail::lexical_cast(text, value) && value >= 0 && value < 180
+                       ? std::string()
+                       : "must be a number of degrees in [0, 180): " + text;
+          },
+          "DEG in [0, 180)"))
       ->capture_default_str();
   // The default is the caller's: remesh for nmc remesh, coding elsewhere.
   // `options` outlives the parse (it lives in the command's argument struct).

@@ -42,6 +42,11 @@ TEST(Cli, UsageErrorsExitOne) {
     EXPECT_NE(r.err.find("nmc: error:"), std::string::npos);
   }
   EXPECT_EQ(run_command(nmc_cmd("generate molecule -o x.ply --resolution 3")).exit_code, 1);
+  for (const char* bad : {"180", "-1", "abc"}) {
+    test::CommandResult r = run_command(nmc_cmd(std::string("remesh a.ply -o b.nrm --feature-angle ") + bad));
+    EXPECT_EQ(r.exit_code, 1) << "--feature-angle " << bad;
+    EXPECT_NE(r.err.find("[0, 180)"), std::string::npos) << r.err;
+  }
 }
 
 TEST(Cli, GenerateMoleculeIsDeterministicAndValid) {
