@@ -35,7 +35,7 @@ void add_remesh_options(CLI::App& app, RemeshOptions& options, const std::string
   app.add_option("--feature-angle", options.feature_angle_deg,
                  prefix +
                      "base simplification: keep vertices on creases whose faces' normals differ by more than DEG "
-                     "degrees (0: none; --base-choice remesh tries 60 when flipped faces remain)")
+                     "degrees (0: none, and --base-choice remesh tries 60 when flipped faces remain)")
       ->check(CLI::Validator(
           [](const std::string& text) {
             double value = 0;

@@ -62,9 +62,10 @@ enum class BaseChoice : std::uint8_t {
   // with a non-normal corner are no longer split, which leaves the
   // untangling budget), relaxed as chosen and the other way, kept if it has
   // fewer and stays within 3 dB (with piercing and untangling on). If faces
-  // are still turned over, the whole choice runs again over bases that keep
-  // the input's creases (feature_angle_deg 60°, unless one is given), kept
-  // if it has fewer and measures within 3 dB of the other.
+  // are still turned over and no feature angle was given, the whole choice
+  // runs again over bases that keep the input's creases (feature_angle_deg
+  // 60°), kept if it has fewer and its finished remesh measures within 3 dB
+  // of the other's.
   Remesh,
 };
 
@@ -88,8 +89,9 @@ struct RemeshOptions {
   // Feature edges of the base simplification, [0, 180) degrees (0: none): an
   // input edge whose faces' normals are more than this apart is a crease
   // that the base's collapses keep their vertices on, so that base edges
-  // follow it (CAD-like inputs). BaseChoice::Remesh tries 60° of its own
-  // when flipped faces remain after its other retries.
+  // follow it (CAD-like inputs). With 0, BaseChoice::Remesh tries 60° of
+  // its own when flipped faces remain after its other retries; with an angle
+  // given, it has no such retry.
   double feature_angle_deg = 0;
   bool quiet = true;  // progress on stderr
   Status validate() const;

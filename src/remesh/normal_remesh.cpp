@@ -1486,25 +1486,37 @@ Result<RemeshResult> normal_remesh(const TriangleMesh& input, const RemeshOption
         }
     }
     // Still turned over: the whole choice again over bases that keep the
-    // input's creases; kept if it has fewer flipped faces and its final
-    // remesh measures within kRefineThresholdRms of the kept one.
+    // input's creases (only when no feature angle was asked for: the inner
+    // call has one, so this recurses once); kept if it has fewer flipped
+    // faces and its final remesh measures within kRefineThresholdRms of the
+    // kept one. The other candidates are released first (the inner choice
+    // builds a pool of its own), and a retry that fails (out of memory, say)
+    // leaves the remesh already kept.
     if (remesh_choice && options.pierce && options.untangle && options.feature_angle_deg == 0 &&
         pool[chosen].result.stats.flipped_faces > 0) {
+      if (chosen != 0) std::swap(pool[0], pool[chosen]);
+      chosen = 0;
+      pool.resize(1);
+      pool.shrink_to_fit();
       if (!options.quiet)
         std::fprintf(stderr, "nmc: remesh: %zu flipped faces: the choice again, creases over %.0f deg kept\n",
-                     pool[chosen].result.stats.flipped_faces, kRetryFeatureAngle);
+                     pool[0].result.stats.flipped_faces, kRetryFeatureAngle);
       RemeshOptions with_features = options;
       with_features.feature_angle_deg = kRetryFeatureAngle;
-      NMC_ASSIGN_OR_RETURN(RemeshResult creased, normal_remesh(input, with_features));
-      if (creased.stats.flipped_faces < pool[chosen].result.stats.flipped_faces) {
+      Result<RemeshResult> creased = normal_remesh(input, with_features);
+      if (creased.ok() && creased->stats.flipped_faces < pool[0].result.stats.flipped_faces) {
         MetricOptions metric;
         metric.samples = kSelectionSamples;
-        const RemeshResult& kept = pool[chosen].result;
-        NMC_ASSIGN_OR_RETURN(ErrorReport kept_error,
-                             measure_error(input, kept.surface->mesh.extract(kept.surface->positions), metric));
-        NMC_ASSIGN_OR_RETURN(ErrorReport creased_error,
-                             measure_error(input, creased.surface->mesh.extract(creased.surface->positions), metric));
-        if (creased_error.rms <= kRefineThresholdRms * kept_error.rms) pool[chosen].result = std::move(creased);
+        const RemeshResult& kept = pool[0].result;
+        const Result<ErrorReport> kept_error =
+            measure_error(input, kept.surface->mesh.extract(kept.surface->positions), metric);
+        const Result<ErrorReport> creased_error =
+            measure_error(input, creased->surface->mesh.extract(creased->surface->positions), metric);
+        if (kept_error.ok() && creased_error.ok() && creased_error->rms <= kRefineThresholdRms * kept_error->rms)
+          pool[0].result = std::move(creased).value();
+      } else if (!creased.ok() && !options.quiet) {
+        std::fprintf(stderr, "nmc: remesh: the creased retry failed (%s); keeping the remesh before it\n",
+                     creased.status().message().c_str());
       }
     }
     RemeshResult& best = pool[chosen].result;
