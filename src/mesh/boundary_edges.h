@@ -5,15 +5,24 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "nmc/mesh.h"
 
 namespace nmc {
 
+// Every side of every triangle as (undirected edge key, 3 · triangle + k),
+// side k running from corner k to corner k+1, sorted: the sides of one edge
+// are adjacent, in triangle order (two for an interior edge of a manifold,
+// one on the boundary). Deterministic (a sort, no hashing).
+using EdgeSide = std::pair<std::uint64_t, std::uint32_t>;
+std::vector<EdgeSide> sorted_edge_sides(std::span<const Triangle> triangles);
+
 // Per triangle, bit k set when its edge k (corner k to corner k+1) is a
-// boundary edge. Deterministic (a sort of the edge keys, no hashing).
+// boundary edge; from the triangles, or from their sorted_edge_sides().
 std::vector<std::uint8_t> boundary_edge_mask(std::span<const Triangle> triangles);
+std::vector<std::uint8_t> boundary_edge_mask(std::span<const EdgeSide> sides, std::size_t num_triangles);
 
 // The edges of a triangle soup over vertices [0, num_vertices): how many
 // distinct undirected edges, and per vertex how many boundary edges end

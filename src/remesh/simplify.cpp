@@ -7,11 +7,11 @@
 #include <limits>
 #include <numbers>
 #include <queue>
+#include <span>
 #include <string>
 #include <unordered_map>
 
 #include "mesh/boundary_edges.h"
-#include "mesh/edge_key.h"
 #include "metric/point_triangle.h"
 
 namespace nmc {
@@ -174,7 +174,8 @@ class Simplifier {
   bool ring_of(std::uint32_t v, Ring& ring) const;
   bool try_collapse(std::uint32_t v, std::uint32_t u, const Ring& ring);
   void push_best(std::uint32_t v);
-  void add_feature_planes();
+  void add_edge_plane(std::uint32_t a, std::uint32_t b, Vec3d face_normal, double weight);
+  void add_feature_planes(std::span<const EdgeSide> sides);
   void relax();
   bool relax_vertex(std::uint32_t b);
   std::size_t valence(std::uint32_t v) const { return vfaces_[v].size() + (boundary_[v] ? 1 : 0); }
@@ -195,42 +196,41 @@ class Simplifier {
   std::vector<Vec3d> origin_;  // relax(): base vertex -> its position before relaxation
 };
 
+// The plane through edge (a, b) perpendicular to a face of it (its normal,
+// of any length), at both ends: moving either off the plane costs
+// weight · distance². The boundary's edges and the feature edges.
+void Simplifier::add_edge_plane(std::uint32_t a, std::uint32_t b, Vec3d face_normal, double weight) {
+  Vec3d side = cross(in_.positions[b] - in_.positions[a], face_normal);
+  const double l = norm(side);
+  if (!(l > 0)) return;
+  side = side / l;
+  quadric_[a].add_plane(side, -dot(side, in_.positions[a]), weight);
+  quadric_[b].add_plane(side, -dot(side, in_.positions[a]), weight);
+}
+
 // Feature edges (SimplifyOptions::feature_angle_deg): each interior edge
 // (two faces; the input is a manifold) whose faces' unit normals are more
 // than the angle apart gives both its ends the plane through it
 // perpendicular to each face. Faces of zero area have no normal and make no
 // feature. Deterministic: the edges in sorted key order.
-void Simplifier::add_feature_planes() {
+void Simplifier::add_feature_planes(std::span<const EdgeSide> sides) {
   const double cos_max = std::cos(options_.feature_angle_deg * std::numbers::pi / 180.0);
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> edges;  // (undirected key, 3 * face + k)
-  edges.reserve(3 * faces_.size());
-  for (std::uint32_t f = 0; f < faces_.size(); ++f)
-    for (std::uint32_t k = 0; k < 3; ++k)
-      edges.push_back({undirected_edge_key(faces_[f][k], faces_[f][k == 2 ? 0 : k + 1]), 3 * f + k});
-  std::sort(edges.begin(), edges.end());
   auto unit_normal = [&](std::uint32_t f) {
     const Triangle& t = faces_[f];
     const Vec3d n = cross(in_.positions[t[1]] - in_.positions[t[0]], in_.positions[t[2]] - in_.positions[t[0]]);
     const double l = norm(n);
     return l > 0 ? n / l : Vec3d{};
   };
-  for (std::size_t i = 0; i + 1 < edges.size(); ++i) {
-    if (edges[i].first != edges[i + 1].first) continue;
-    const std::uint32_t f = edges[i].second / 3, g = edges[i + 1].second / 3;
+  for (std::size_t i = 0; i + 1 < sides.size(); ++i) {
+    if (sides[i].first != sides[i + 1].first) continue;
+    const std::uint32_t f = sides[i].second / 3, g = sides[i + 1].second / 3;
     const Vec3d nf = unit_normal(f), ng = unit_normal(g);
     if (nf == Vec3d{} || ng == Vec3d{} || !(dot(nf, ng) < cos_max)) continue;
-    const int k = static_cast<int>(edges[i].second % 3);
+    const int k = static_cast<int>(sides[i].second % 3);
     const std::uint32_t a = faces_[f][k], b = faces_[f][next3(k)];
-    const Vec3d e = in_.positions[b] - in_.positions[a];
-    const double w = kFeatureWeight * squared_norm(e);
-    for (const Vec3d& n : {nf, ng}) {
-      Vec3d side = cross(e, n);
-      const double l = norm(side);
-      if (!(l > 0)) continue;
-      side = side / l;
-      quadric_[a].add_plane(side, -dot(side, in_.positions[a]), w);
-      quadric_[b].add_plane(side, -dot(side, in_.positions[a]), w);
-    }
+    const double w = kFeatureWeight * squared_norm(in_.positions[b] - in_.positions[a]);
+    add_edge_plane(a, b, nf, w);
+    add_edge_plane(a, b, ng, w);
     ++i;  // the pair's second half
   }
 }
@@ -614,24 +614,18 @@ Status Simplifier::run(BaseDomain& out) {
   }
   // Boundary edges: a plane through the edge, perpendicular to its face,
   // heavily weighted, keeps the boundary in place.
-  const std::vector<std::uint8_t> boundary_edges = boundary_edge_mask(faces_);
+  const std::vector<EdgeSide> sides = sorted_edge_sides(faces_);
+  const std::vector<std::uint8_t> boundary_edges = boundary_edge_mask(sides, nf);
   for (std::uint32_t f = 0; f < nf; ++f) {
     const Triangle& t = faces_[f];
     for (int c = 0; c < 3; ++c) {
       if (!((boundary_edges[f] >> c) & 1u)) continue;
       boundary_[t[c]] = boundary_[t[next3(c)]] = 1;
-      Vec3d e = in_.positions[t[next3(c)]] - in_.positions[t[c]];
-      Vec3d n = cross(in_.positions[t[1]] - in_.positions[t[0]], in_.positions[t[2]] - in_.positions[t[0]]);
-      Vec3d side = cross(e, n);
-      double l = norm(side);
-      if (!(l > 0)) continue;
-      side = side / l;
-      const double w = 10.0 * squared_norm(e);
-      quadric_[t[c]].add_plane(side, -dot(side, in_.positions[t[c]]), w);
-      quadric_[t[next3(c)]].add_plane(side, -dot(side, in_.positions[t[c]]), w);
+      const Vec3d n = cross(in_.positions[t[1]] - in_.positions[t[0]], in_.positions[t[2]] - in_.positions[t[0]]);
+      add_edge_plane(t[c], t[next3(c)], n, 10.0 * squared_norm(in_.positions[t[next3(c)]] - in_.positions[t[c]]));
     }
   }
-  if (options_.feature_angle_deg > 0) add_feature_planes();
+  if (options_.feature_angle_deg > 0) add_feature_planes(sides);
   std::size_t target = options_.target_vertices;
   if (target == 0)
     target = std::max<std::size_t>(4, static_cast<std::size_t>(0.5 * std::sqrt(static_cast<double>(nv))));
